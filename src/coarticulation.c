@@ -1,0 +1,2 @@
+/* coarticulation.c: stub, being written. */
+#include "internal.h"

@@ -1,0 +1,2 @@
+/* curves.c: stub, being written. */
+#include "internal.h"

@@ -1,0 +1,2 @@
+/* database.c: stub, being written. */
+#include "internal.h"

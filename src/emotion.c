@@ -1,0 +1,2 @@
+/* emotion.c: stub, being written. */
+#include "internal.h"

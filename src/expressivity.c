@@ -1,0 +1,2 @@
+/* expressivity.c: stub, being written. */
+#include "internal.h"

@@ -1,0 +1,2 @@
+/* fap.c: stub, being written. */
+#include "internal.h"

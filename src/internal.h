@@ -1,0 +1,291 @@
+/*
+ * internal.h: what the stages of the library share. Not installed.
+ *
+ * Pipeline order of the sources (follow one phoneme from input to frame):
+ *   textfile.c       line reader and error text shared by every parser
+ *   database.c       the viseme database: parser and accessors
+ *   lang_table.c     phoneme-to-viseme tables and the nearest-viseme fallback
+ *   emotion.c        7x7 emotion matrices; targets of an emotion
+ *   coarticulation.c vowel and consonant context rules
+ *   speech_rate.c    rate factor from the durations
+ *   expressivity.c   tension and articulation qualifiers
+ *   curves.c         monotone cubic Hermite curves
+ *   fap.c            labial parameters to FAPs, correlation rules
+ *   session.c        streaming: push, lookahead, pull
+ *   writers.c        .fap and CSV text
+ *   status.c         versions, status strings, static names
+ */
+#ifndef EMOLIP_INTERNAL_H
+#define EMOLIP_INTERNAL_H
+
+#include "emolip.h"
+
+#include <stddef.h>
+#include <stdint.h>
+
+#define EMO_NL EMOLIP_NLIPS
+#define EMO_NE EMOLIP_NEMOTIONS
+
+/* Limits that protect memory; documented in data/FORMAT.md. */
+#define EMO_MAX_VISEMES 64
+#define EMO_MAX_CONTEXTS 8 /* vowel contexts of the consonants */
+#define EMO_MAX_SLOTS 8    /* 2 stress variants or up to 8 contexts */
+#define EMO_MAX_POINTS 3
+#define EMO_MAX_GROUPS 16
+#define EMO_MAX_RATE_POINTS 16
+#define EMO_MAX_FAPMAP 64
+#define EMO_MAX_NAME 32
+#define EMO_MAX_FILE_BYTES (64u * 1024u * 1024u)
+#define EMO_MAX_LINE 4096
+
+/* ---- articulatory features (shared by databases and language tables) ---- */
+
+typedef enum emo_place {
+    EMO_PLACE_NONE = 0,
+    EMO_PLACE_BILABIAL,
+    EMO_PLACE_LABIODENTAL,
+    EMO_PLACE_DENTAL,
+    EMO_PLACE_ALVEOLAR,
+    EMO_PLACE_POSTALVEOLAR,
+    EMO_PLACE_RETROFLEX,
+    EMO_PLACE_PALATAL,
+    EMO_PLACE_VELAR,
+    EMO_PLACE_UVULAR,
+    EMO_PLACE_GLOTTAL,
+    EMO_PLACE_LABIOVELAR,
+    EMO_PLACE_COUNT_
+} emo_place;
+
+typedef enum emo_manner {
+    EMO_MANNER_NONE = 0,
+    EMO_MANNER_STOP,
+    EMO_MANNER_NASAL,
+    EMO_MANNER_FRICATIVE,
+    EMO_MANNER_AFFRICATE,
+    EMO_MANNER_APPROXIMANT,
+    EMO_MANNER_LATERAL,
+    EMO_MANNER_TRILL,
+    EMO_MANNER_TAP,
+    EMO_MANNER_COUNT_
+} emo_manner;
+
+/* Features of a vowel or consonant. Vowels use height, back, round, nasal;
+ * consonants use place, manner, voice and round (lip rounding, as in w and
+ * the postalveolars). A field a file leaves out is -1 ("not given"). */
+typedef struct emo_features {
+    int kind;      /* emolip_kind */
+    double height; /* vowels: 0 close .. 1 open */
+    double back;   /* vowels: 0 front .. 1 back */
+    int round;     /* 0 or 1 */
+    int nasal;     /* vowels: 0 or 1 */
+    int place;     /* emo_place */
+    int manner;    /* emo_manner */
+    int voice;     /* 0 or 1 */
+} emo_features;
+
+/* Feature names as they appear in files; both parsers use these. */
+int emo_place_parse(const char *s);   /* -1 if unknown */
+int emo_manner_parse(const char *s);  /* -1 if unknown */
+/* Vowel height and backness accept names (close, near-close, close-mid,
+ * mid, open-mid, near-open, open; front, near-front, central, near-back,
+ * back) or a number in [0, 1]. Return 0 on success, -1 if unknown. */
+int emo_height_parse(const char *s, double *out);
+int emo_back_parse(const char *s, double *out);
+/* Distance between two feature sets of the same kind; documented in
+ * lang_tables/FORMAT.md. Lip-visible features weigh most. */
+double emo_feature_distance(const emo_features *a, const emo_features *b);
+
+/* ---- the database ---- */
+
+typedef struct emo_point {
+    double time;  /* fraction of the phoneme's duration, 0..1 */
+    double value; /* mm */
+} emo_point;
+
+typedef struct emo_viseme {
+    char name[EMO_MAX_NAME];
+    int kind;          /* EMOLIP_KIND_VOWEL or EMOLIP_KIND_CONSONANT */
+    emo_features feat;
+    int rank;          /* vowels: influence rank (u 5 > o 4 > i 3 > e 2 > a 1) */
+    unsigned charmask; /* vowels: bit p set if parameter p characterises it */
+    int context;       /* vowels: context number, or -1 */
+    int npoints;       /* 3 for vowels, 1 for consonants */
+    int nslots;        /* 2 for vowels (0 unstressed, 1 stressed), ncontexts
+                          for consonants */
+} emo_viseme;
+
+/* A consonant group of the rules "consonants over vowels" and "consonants
+ * over consonants": members pull the given parameters of an adjacent vowel's
+ * near target point (weight w_vowel) or of an adjacent consonant in the same
+ * cluster (weight w_cons) toward their own value. */
+typedef struct emo_group {
+    uint64_t members;  /* bit v set for viseme v */
+    unsigned params;   /* bit p for parameter p */
+    double w_vowel;
+    double w_cons;
+} emo_group;
+
+typedef struct emo_fapmap {
+    int fap;      /* 1..68 */
+    int lip;      /* source labial parameter */
+    double coef;  /* FAP value = coef * lip_mm / (FAPU_mm / 1024) */
+    int unit;     /* 0 MNS, 1 MW, 2 ENS */
+} emo_fapmap;
+
+/* Every constant of the rules, as data. Field meanings: data/FORMAT.md. */
+typedef struct emo_rules {
+    /* coarticulation */
+    double steepness[4];   /* b for a rank difference of 1, 2, 3, >= 4 */
+    int ngroups;
+    emo_group group[EMO_MAX_GROUPS];
+    /* speech rate: piecewise-linear factor of the duration ratio
+     * (actual / reference), clamped at both ends; rate_floor bounds it. */
+    int nrate;
+    double rate_x[EMO_MAX_RATE_POINTS];
+    double rate_y[EMO_MAX_RATE_POINTS];
+    double rate_floor;
+    /* pauses: rest is held from pause_hold seconds after a pause starts
+     * until pause_hold before it ends (or at its middle if shorter). */
+    double pause_hold;
+    /* correlation rules (section 8 of the model) */
+    double compress_outer;   /* rule 1: outer lips move by this x overlap */
+    double compress_inner;   /* rule 1: inner lips move back by this x overlap */
+    double compress_slow;    /* rule 1: extra gain per unit of slowness */
+    double stretch_thin;     /* rule 2: outer lips toward inner, x LW (mm/mm) */
+    double bilabial_protrusion; /* rule 3: fraction of protrusion removed at
+                                   full closure */
+    double closure_ref;      /* rule 3: overlap (mm) counted as full closure */
+    double nose_lower;       /* rule 4: nose tip lowered, x UP (mm/mm) */
+    double nostril_spread;   /* rule 5: nostril spread, x LW (mm/mm) */
+    /* tension (-1 light .. 1 strong) */
+    double tension_thin;     /* outer lips toward inner at strong tension,
+                                x lip opening (mm/mm) */
+    double tension_smooth;   /* weight of the pull toward neighbours */
+    double tension_light;    /* light tension acts with this fraction */
+    /* articulation (-1 hypo .. 1 hyper) */
+    double artic_hypo;       /* targets scaled by 1 - artic_hypo at hypo */
+    double artic_hyper;      /* targets scaled by 1 + artic_hyper at hyper */
+    double artic_hyper_open; /* extra gain of ULH, LLH, JAW at hyper */
+    /* FAP mapping and face */
+    int nfapmap;
+    emo_fapmap fapmap[EMO_MAX_FAPMAP];
+    double fapu[3];          /* default MNS0, MW0, ENS0 in mm */
+} emo_rules;
+
+struct emolip_db {
+    int format_version;
+    char name[EMO_MAX_NAME * 2];
+    char *provenance;          /* NUL-terminated, owned */
+    int nvisemes;
+    emo_viseme vis[EMO_MAX_VISEMES];
+    int ncontexts;
+    int context_viseme[EMO_MAX_CONTEXTS];
+    int has_emotion[EMO_NE];
+    /* targets: EMO_NE x nvisemes x EMO_MAX_SLOTS x EMO_NL x EMO_MAX_POINTS */
+    emo_point *pts;
+    /* reference durations (s): EMO_NE x nvisemes x EMO_MAX_SLOTS */
+    double *dur;
+    emo_rules rules;
+};
+
+static inline emo_point *emo_db_point(const emolip_db *db, int e, int v,
+                                      int slot, int p, int i)
+{
+    size_t k = ((((size_t)e * (size_t)db->nvisemes + (size_t)v) * EMO_MAX_SLOTS +
+                 (size_t)slot) * EMO_NL + (size_t)p) * EMO_MAX_POINTS + (size_t)i;
+    return &db->pts[k];
+}
+
+static inline double *emo_db_dur(const emolip_db *db, int e, int v, int slot)
+{
+    return &db->dur[((size_t)e * (size_t)db->nvisemes + (size_t)v) * EMO_MAX_SLOTS +
+                    (size_t)slot];
+}
+
+/* ---- language tables ---- */
+
+typedef struct emo_entry {
+    char symbol[EMOLIP_MAX_SYMBOL];
+    int kind;                        /* emolip_kind */
+    int nvisemes;                    /* 0 pause, 1, 2 */
+    char viseme[2][EMO_MAX_NAME];    /* database viseme names */
+    double split;                    /* fraction of the duration to the first */
+    int stress;                      /* 1, 0, or -1 not given */
+    emo_features feat[2];            /* features of each part */
+} emo_entry;
+
+struct emolip_lang {
+    char name[EMO_MAX_NAME];
+    char phoneset[128];
+    int nentries;
+    emo_entry *entries;              /* sorted by symbol for bsearch */
+    int *file_order;                 /* index into entries, in file order */
+    int default_entry;               /* entry used for unknown symbols */
+    int fold_case;                   /* match symbols case-insensitively */
+    int strip_stress;                /* drop trailing stress digits 0-2 */
+};
+
+/* ---- emotions ---- */
+
+struct emolip_emotion {
+    char name[EMO_MAX_NAME * 2];
+    double m[EMO_NE][EMO_NL];
+};
+
+/* Validates a matrix; on failure writes the message (naming the column)
+ * into err and returns EMOLIP_ERR_RANGE. */
+int emo_matrix_check(const double m[EMO_NE][EMO_NL], char *err, size_t errcap);
+
+/* ---- text files and errors (textfile.c) ---- */
+
+/* Formats into a caller buffer, always NUL-terminated when errcap > 0;
+ * err may be NULL. Returns status, so "return emo_err(...)" reads well. */
+int emo_err(char *err, size_t errcap, int status, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+/* Reads a whole file (at most EMO_MAX_FILE_BYTES) into a new NUL-terminated
+ * buffer; *len excludes the NUL. */
+int emo_read_file(const char *path, char **data, size_t *len, char *err,
+                  size_t errcap);
+
+/* A line reader over a text buffer: handles LF, CRLF and CR, a UTF-8 BOM,
+ * '#' comments and blank lines, splits on blanks. */
+#define EMO_MAX_TOKENS 64
+typedef struct emo_lines {
+    const char *data;
+    size_t len, pos;
+    const char *source;   /* for messages */
+    int line;             /* current line number, from 1 */
+    char buf[EMO_MAX_LINE + 1];
+    int ntok;
+    char *tok[EMO_MAX_TOKENS];
+} emo_lines;
+
+void emo_lines_init(emo_lines *r, const char *data, size_t len,
+                    const char *source);
+/* Advances to the next line with at least one token. Returns 1 with tok and
+ * ntok set, 0 at the end, or a negative status (line too long, NUL byte,
+ * too many tokens, invalid UTF-8) with the message in err. */
+int emo_lines_next(emo_lines *r, char *err, size_t errcap);
+/* Parses a finite double; 0 on success, -1 otherwise. */
+int emo_parse_double(const char *s, double *out);
+int emo_parse_int(const char *s, long *out);
+/* Copies at most cap-1 bytes and NUL-terminates. */
+void emo_strlcpy(char *dst, const char *src, size_t cap);
+
+/* status.c: parameter number of "ULH" ... "LC", or -1. */
+int emo_lip_parse(const char *s);
+
+/* ---- model stages ---- */
+
+/* emotion.c: target point i of viseme v, slot, parameter p for the matrix
+ * emotion m (sum of rows), times combined with the same weights. */
+emo_point emo_emotion_point(const emolip_db *db, const double m[EMO_NE][EMO_NL],
+                            int v, int slot, int p, int i);
+double emo_emotion_duration(const emolip_db *db, const double m[EMO_NE][EMO_NL],
+                            int v, int slot);
+
+#endif /* EMOLIP_INTERNAL_H */

@@ -1,0 +1,2 @@
+/* lang_table.c: stub, being written. */
+#include "internal.h"

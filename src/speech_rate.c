@@ -1,0 +1,2 @@
+/* speech_rate.c: stub, being written. */
+#include "internal.h"

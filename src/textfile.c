@@ -1,0 +1,214 @@
+/* textfile.c: what every parser shares: reading a file whole, splitting a
+ * text buffer into lines and tokens, parsing numbers, and error text in a
+ * caller's buffer. */
+#include "internal.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+int emo_err(char *err, size_t errcap, int status, const char *fmt, ...)
+{
+    if (err && errcap > 0) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(err, errcap, fmt, ap);
+        va_end(ap);
+    }
+    return status;
+}
+
+void emo_strlcpy(char *dst, const char *src, size_t cap)
+{
+    if (cap == 0)
+        return;
+    size_t n = strlen(src);
+    if (n >= cap)
+        n = cap - 1;
+    memcpy(dst, src, n);
+    dst[n] = '\0';
+}
+
+int emo_read_file(const char *path, char **data, size_t *len, char *err,
+                  size_t errcap)
+{
+    *data = NULL;
+    *len = 0;
+    if (!path)
+        return emo_err(err, errcap, EMOLIP_ERR_ARG, "no file name given");
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return emo_err(err, errcap, EMOLIP_ERR_IO, "%s: cannot open: %s", path,
+                       strerror(errno));
+    size_t cap = 65536, n = 0;
+    char *buf = malloc(cap + 1);
+    if (!buf) {
+        fclose(f);
+        return emo_err(err, errcap, EMOLIP_ERR_NOMEM, "%s: out of memory", path);
+    }
+    for (;;) {
+        if (n == cap) {
+            if (cap >= EMO_MAX_FILE_BYTES) {
+                free(buf);
+                fclose(f);
+                return emo_err(err, errcap, EMOLIP_ERR_LIMIT,
+                               "%s: file larger than %u bytes", path,
+                               EMO_MAX_FILE_BYTES);
+            }
+            size_t ncap = cap * 2;
+            if (ncap > EMO_MAX_FILE_BYTES)
+                ncap = EMO_MAX_FILE_BYTES;
+            char *nbuf = realloc(buf, ncap + 1);
+            if (!nbuf) {
+                free(buf);
+                fclose(f);
+                return emo_err(err, errcap, EMOLIP_ERR_NOMEM, "%s: out of memory",
+                               path);
+            }
+            buf = nbuf;
+            cap = ncap;
+        }
+        size_t got = fread(buf + n, 1, cap - n, f);
+        n += got;
+        if (got == 0)
+            break;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        free(buf);
+        return emo_err(err, errcap, EMOLIP_ERR_IO, "%s: read error", path);
+    }
+    buf[n] = '\0';
+    *data = buf;
+    *len = n;
+    return EMOLIP_OK;
+}
+
+void emo_lines_init(emo_lines *r, const char *data, size_t len,
+                    const char *source)
+{
+    memset(r, 0, sizeof *r);
+    r->data = data ? data : "";
+    r->len = data ? len : 0;
+    r->source = source ? source : "<memory>";
+    if (r->len >= 3 && (unsigned char)r->data[0] == 0xEF &&
+        (unsigned char)r->data[1] == 0xBB && (unsigned char)r->data[2] == 0xBF)
+        r->pos = 3;
+}
+
+/* Returns 1 if s[0..n) is valid UTF-8. */
+static int utf8_valid(const unsigned char *s, size_t n)
+{
+    size_t i = 0;
+    while (i < n) {
+        unsigned c = s[i];
+        size_t k;
+        if (c < 0x80) {
+            i++;
+            continue;
+        } else if (c >= 0xC2 && c <= 0xDF) {
+            k = 1;
+        } else if (c >= 0xE0 && c <= 0xEF) {
+            k = 2;
+        } else if (c >= 0xF0 && c <= 0xF4) {
+            k = 3;
+        } else {
+            return 0;
+        }
+        if (k >= n - i)
+            return 0; /* truncated sequence */
+        unsigned c1 = s[i + 1];
+        if ((c == 0xE0 && c1 < 0xA0) || (c == 0xED && c1 >= 0xA0) ||
+            (c == 0xF0 && c1 < 0x90) || (c == 0xF4 && c1 >= 0x90))
+            return 0; /* overlong, surrogate or beyond U+10FFFF */
+        for (size_t j = 1; j <= k; j++)
+            if ((s[i + j] & 0xC0) != 0x80)
+                return 0;
+        i += k + 1;
+    }
+    return 1;
+}
+
+int emo_lines_next(emo_lines *r, char *err, size_t errcap)
+{
+    while (r->pos < r->len) {
+        size_t start = r->pos, end = start;
+        while (end < r->len && r->data[end] != '\n' && r->data[end] != '\r')
+            end++;
+        /* advance past the line ending: LF, CRLF or CR */
+        r->pos = end;
+        if (r->pos < r->len && r->data[r->pos] == '\r')
+            r->pos++;
+        if (r->pos < r->len && r->data[r->pos] == '\n' &&
+            (r->pos == end || r->data[r->pos - 1] == '\r'))
+            r->pos++;
+        r->line++;
+        size_t n = end - start;
+        if (n > EMO_MAX_LINE)
+            return emo_err(err, errcap, EMOLIP_ERR_LIMIT,
+                           "%s:%d: line longer than %d bytes", r->source, r->line,
+                           EMO_MAX_LINE);
+        if (memchr(r->data + start, '\0', n))
+            return emo_err(err, errcap, EMOLIP_ERR_PARSE,
+                           "%s:%d: NUL byte: not a text file", r->source, r->line);
+        if (!utf8_valid((const unsigned char *)r->data + start, n))
+            return emo_err(err, errcap, EMOLIP_ERR_PARSE,
+                           "%s:%d: invalid UTF-8 (convert the file from Latin-1?)",
+                           r->source, r->line);
+        memcpy(r->buf, r->data + start, n);
+        r->buf[n] = '\0';
+        char *hash = strchr(r->buf, '#');
+        if (hash)
+            *hash = '\0';
+        r->ntok = 0;
+        char *p = r->buf;
+        for (;;) {
+            while (*p == ' ' || *p == '\t')
+                p++;
+            if (!*p)
+                break;
+            if (r->ntok == EMO_MAX_TOKENS)
+                return emo_err(err, errcap, EMOLIP_ERR_LIMIT,
+                               "%s:%d: more than %d fields on a line", r->source,
+                               r->line, EMO_MAX_TOKENS);
+            r->tok[r->ntok++] = p;
+            while (*p && *p != ' ' && *p != '\t')
+                p++;
+            if (*p)
+                *p++ = '\0';
+        }
+        if (r->ntok > 0)
+            return 1;
+    }
+    return 0;
+}
+
+int emo_parse_double(const char *s, double *out)
+{
+    if (!s || !*s)
+        return -1;
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (*end != '\0' || errno == ERANGE || !isfinite(v))
+        return -1;
+    *out = v;
+    return 0;
+}
+
+int emo_parse_int(const char *s, long *out)
+{
+    if (!s || !*s)
+        return -1;
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (*end != '\0' || errno == ERANGE)
+        return -1;
+    *out = v;
+    return 0;
+}

@@ -1,0 +1,2 @@
+/* writers.c: stub, being written. */
+#include "internal.h"
