@@ -66,6 +66,10 @@ set_target_properties(emolip PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}
   PUBLIC_HEADER include/emolip.h)
+if(NOT EMOLIP_SANITIZE AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  # an incomplete library fails where it is built
+  target_link_options(emolip PRIVATE LINKER:--no-undefined)
+endif()
 set_target_properties(emolip_static PROPERTIES OUTPUT_NAME emolip)
 add_library(emolip::emolip ALIAS emolip)
 add_library(emolip::emolip_static ALIAS emolip_static)

@@ -151,7 +151,7 @@ typedef enum emolip_source {
 
 /* Stress given with a pushed phoneme. */
 typedef enum emolip_stress {
-    EMOLIP_STRESS_AUTO = -1, /* as the table says (a1, AH1 ...); else unstressed */
+    EMOLIP_STRESS_AUTO = -1, /* as the table says (a1, AH0 ...); else stressed */
     EMOLIP_STRESS_NO = 0,
     EMOLIP_STRESS_YES = 1
 } emolip_stress;
@@ -242,7 +242,6 @@ typedef struct emolip_lookup {
     int32_t nvisemes;   /* 0 for a pause, else 1 or 2 */
     int32_t viseme[2];  /* database viseme numbers; -1 where unused */
     int32_t stress;     /* 1 or 0 as the table says, -1 if it says nothing */
-    int32_t reserved;
     double split;       /* fraction of the duration given to viseme[0] */
 } emolip_lookup;
 

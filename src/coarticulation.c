@@ -1,2 +1,180 @@
-/* coarticulation.c: stub, being written. */
+/* coarticulation.c: the model's section 5 (the paper's section 5.1).
+ *
+ * Work is done on a stretch V1 C1 ... Cn V2 between two vowels (or a pause,
+ * or the edge of the utterance, on either side):
+ * - vowels over consonants: each consonant's target is a mix of its targets
+ *   recorded in the V1 and V2 contexts. On the parameters that characterise
+ *   the stronger vowel (rank u > o > i > e > a), the weight comes from the
+ *   logistic influence function of that vowel; on the others the two mix
+ *   linearly by distance;
+ * - consonants over vowels: bilabials and labiodentals pull the lip-opening
+ *   parameters of the adjacent vowel's near target point toward their own
+ *   value, the rounded consonants its width and protrusion (data: `group`);
+ * - consonants over consonants: the same groups pull an adjacent consonant of
+ *   the cluster. */
 #include "internal.h"
+
+#include <math.h>
+
+double emo_logistic(double b, double t)
+{
+    /* f(t) = a / (1 + e^(-bt)) + c; f(0) = a/2 + c = 0 and f(1) = 1 give
+     * a = 1 / (1 / (1 + e^-b) - 1/2) and c = -a/2. */
+    double a = 1.0 / (1.0 / (1.0 + exp(-b)) - 0.5);
+    return a / (1.0 + exp(-b * t)) - 0.5 * a;
+}
+
+void emo_vowel_targets(const emolip_db *db, const double m[EMO_NE][EMO_NL],
+                       emo_seg *v)
+{
+    /* database order P1 P2 P3 -> time order P2 P1 P3 */
+    static const int order[3] = {1, 0, 2};
+    v->npts = 3;
+    for (int p = 0; p < EMO_NL; p++) {
+        v->k[p] = NAN;
+        for (int i = 0; i < 3; i++) {
+            emo_point pt = emo_emotion_point(db, m, v->viseme, v->stressed, p,
+                                             order[i]);
+            v->t[p][i] = v->start + pt.time * v->dur;
+            v->v[p][i] = pt.value;
+        }
+    }
+    v->ctx[0] = v->ctx[1] = -1;
+}
+
+/* The apex (P1) time of a vowel segment for parameter p. */
+static double apex(const emo_seg *v, int p) { return v->t[p][1]; }
+
+static double clamp01(double x) { return x < 0.0 ? 0.0 : x > 1.0 ? 1.0 : x; }
+
+static double steepness(const emo_rules *r, int rank_diff)
+{
+    if (rank_diff < 1)
+        rank_diff = 1;
+    if (rank_diff > 4)
+        rank_diff = 4;
+    return r->steepness[rank_diff - 1];
+}
+
+/* Consonant c in the mixed context of v1 and v2 (either may be NULL). */
+static void consonant_targets(const emolip_db *db, const double m[EMO_NE][EMO_NL],
+                              const emo_seg *v1, emo_seg *c, const emo_seg *v2,
+                              int coarticulation)
+{
+    const emo_viseme *vis = &db->vis[c->viseme];
+    int c1 = v1 && coarticulation ? db->vis[v1->viseme].context : -1;
+    int c2 = v2 && coarticulation ? db->vis[v2->viseme].context : -1;
+    c->npts = 1;
+    c->ctx[0] = c1 >= 0 ? v1->viseme : -1;
+    c->ctx[1] = c2 >= 0 ? v2->viseme : -1;
+
+    /* the stronger vowel, when there are two contexts */
+    const emo_seg *vs = NULL;
+    double b = 0.0;
+    if (c1 >= 0 && c2 >= 0) {
+        int r1 = db->vis[v1->viseme].rank, r2 = db->vis[v2->viseme].rank;
+        vs = r1 >= r2 ? v1 : v2;
+        b = steepness(&db->rules, r1 > r2 ? r1 - r2 : r2 - r1);
+    }
+    double mid = c->start + 0.5 * c->dur;
+    for (int p = 0; p < EMO_NL; p++) {
+        double time, value, k;
+        if (c1 < 0 && c2 < 0) {
+            /* no vowel on either side: the mean of every context */
+            time = value = 0.0;
+            for (int x = 0; x < vis->nslots; x++) {
+                emo_point pt = emo_emotion_point(db, m, c->viseme, x, p, 0);
+                time += pt.time;
+                value += pt.value;
+            }
+            time /= vis->nslots;
+            value /= vis->nslots;
+            k = NAN;
+        } else if (c1 < 0 || c2 < 0) {
+            /* a vowel on one side only: that vowel's context */
+            emo_point pt = emo_emotion_point(db, m, c->viseme, c1 >= 0 ? c1 : c2,
+                                             p, 0);
+            time = pt.time;
+            value = pt.value;
+            k = c1 >= 0 ? 1.0 : 0.0;
+        } else {
+            double a1 = apex(v1, p), a2 = apex(v2, p);
+            double t = a2 - a1 > 1e-9 ? clamp01((mid - a1) / (a2 - a1)) : 0.5;
+            if (db->vis[vs->viseme].charmask & (1u << p)) {
+                /* influence f(1 - d) of the stronger vowel at distance d */
+                k = vs == v1 ? emo_logistic(b, 1.0 - t) : 1.0 - emo_logistic(b, t);
+            } else {
+                k = 1.0 - t;
+            }
+            emo_point p1 = emo_emotion_point(db, m, c->viseme, c1, p, 0);
+            emo_point p2 = emo_emotion_point(db, m, c->viseme, c2, p, 0);
+            time = k * p1.time + (1.0 - k) * p2.time;
+            value = k * p1.value + (1.0 - k) * p2.value;
+        }
+        c->t[p][0] = c->start + time * c->dur;
+        c->v[p][0] = value;
+        c->k[p] = k;
+    }
+}
+
+/* The groups (data) that viseme v belongs to, as a mask of group numbers. */
+static unsigned groups_of(const emo_rules *r, int v)
+{
+    unsigned g = 0;
+    for (int i = 0; i < r->ngroups; i++)
+        if (r->group[i].members & ((uint64_t)1 << v))
+            g |= 1u << i;
+    return g;
+}
+
+/* Consonant c pulls point i of segment s toward its own value. */
+static void pull(const emo_rules *r, const emo_seg *c, const double cv[EMO_NL],
+                 emo_seg *s, int i, int to_vowel)
+{
+    unsigned g = groups_of(r, c->viseme);
+    for (int x = 0; x < r->ngroups; x++) {
+        if (!(g & (1u << x)))
+            continue;
+        double w = to_vowel ? r->group[x].w_vowel : r->group[x].w_cons;
+        for (int p = 0; p < EMO_NL; p++)
+            if (r->group[x].params & (1u << p))
+                s->v[p][i] += w * (cv[p] - s->v[p][i]);
+    }
+}
+
+void emo_coarticulate(const emolip_db *db, const double m[EMO_NE][EMO_NL],
+                      emo_seg *v1, emo_seg *c, int n, emo_seg *v2,
+                      int coarticulation)
+{
+    for (int i = 0; i < n; i++)
+        consonant_targets(db, m, v1, &c[i], v2, coarticulation);
+    if (!coarticulation || n == 0)
+        return;
+    const emo_rules *r = &db->rules;
+
+    /* consonants over consonants, from the values before any pull */
+    if (n > 1) {
+        double orig[EMO_MAX_CLUSTER][EMO_NL];
+        int lim = n < EMO_MAX_CLUSTER ? n : EMO_MAX_CLUSTER;
+        for (int i = 0; i < lim; i++)
+            for (int p = 0; p < EMO_NL; p++)
+                orig[i][p] = c[i].v[p][0];
+        for (int i = 0; i + 1 < lim; i++) {
+            pull(r, &c[i], orig[i], &c[i + 1], 0, 0);
+            pull(r, &c[i + 1], orig[i + 1], &c[i], 0, 0);
+        }
+    }
+
+    /* consonants over vowels: P3 of V1 (before C1), P2 of V2 (after Cn) */
+    double cv[EMO_NL];
+    if (v1) {
+        for (int p = 0; p < EMO_NL; p++)
+            cv[p] = c[0].v[p][0];
+        pull(r, &c[0], cv, v1, 2, 1);
+    }
+    if (v2) {
+        for (int p = 0; p < EMO_NL; p++)
+            cv[p] = c[n - 1].v[p][0];
+        pull(r, &c[n - 1], cv, v2, 0, 1);
+    }
+}

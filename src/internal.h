@@ -37,6 +37,9 @@
 #define EMO_MAX_NAME 32
 #define EMO_MAX_FILE_BYTES (64u * 1024u * 1024u)
 #define EMO_MAX_LINE 4096
+/* A cluster of consonants longer than this without a vowel or a pause is
+ * closed as if a pause followed, so that the lookahead stays bounded. */
+#define EMO_MAX_CLUSTER 32
 
 /* ---- articulatory features (shared by databases and language tables) ---- */
 
@@ -287,5 +290,78 @@ emo_point emo_emotion_point(const emolip_db *db, const double m[EMO_NE][EMO_NL],
                             int v, int slot, int p, int i);
 double emo_emotion_duration(const emolip_db *db, const double m[EMO_NE][EMO_NL],
                             int v, int slot);
+
+/* A segment: one viseme of a pushed phoneme (a phoneme with two visemes,
+ * a diphthong or an affricate, becomes two segments), or a pause. Target
+ * points are kept in time order: for a vowel index 0 is P2, 1 is P1 (the
+ * apex), 2 is P3. */
+typedef struct emo_seg {
+    int64_t phoneme;   /* index of the pushed phoneme */
+    int part;          /* 0, or 1 for the second viseme of a phoneme */
+    int nparts;        /* 1 or 2 */
+    int kind;          /* emolip_kind */
+    int viseme;        /* database viseme, -1 for a pause */
+    int stressed;      /* vowels: slot used (1 stressed, 0 unstressed) */
+    int source;        /* emolip_source of the lookup */
+    double start, dur; /* seconds */
+    double ratio;      /* duration / reference duration (speech rate) */
+    double rate;       /* speech-rate factor applied to the targets */
+    int npts;          /* points per parameter */
+    double t[EMO_NL][EMO_MAX_POINTS]; /* absolute times */
+    double v[EMO_NL][EMO_MAX_POINTS]; /* values in mm */
+    double k[EMO_NL];  /* consonants: weight of ctx[0]; NaN otherwise */
+    int ctx[2];        /* consonants: vowel visemes of the two contexts */
+    int64_t pt0[EMO_NL]; /* once final: absolute index of the first point in
+                            each parameter's track */
+    char symbol[EMOLIP_MAX_SYMBOL]; /* of the pushed phoneme */
+} emo_seg;
+
+/* coarticulation.c */
+/* The influence function f(t) = a / (1 + exp(-b t)) + c with f(0) = 0 and
+ * f(1) = 1. */
+double emo_logistic(double b, double t);
+/* Fills the consonant targets of the stretch V1 C[0..n-1] V2 (v1 or v2 NULL
+ * at a pause or the utterance boundary) and applies the consonant rules to
+ * the near target points of the vowels and to adjacent consonants. With
+ * coarticulation off, each consonant takes the mean of its contexts and no
+ * rule applies. */
+void emo_coarticulate(const emolip_db *db, const double m[EMO_NE][EMO_NL],
+                      emo_seg *v1, emo_seg *c, int n, emo_seg *v2,
+                      int coarticulation);
+/* The raw targets of a vowel segment (its three points per parameter). */
+void emo_vowel_targets(const emolip_db *db, const double m[EMO_NE][EMO_NL],
+                       emo_seg *v);
+
+/* speech_rate.c: the factor for a duration ratio (actual / reference). */
+double emo_rate_factor(const emo_rules *r, double ratio);
+
+/* expressivity.c */
+/* Gain of parameter p at articulation alpha (-1 hypo .. 1 hyper). */
+double emo_articulation_gain(const emo_rules *r, double alpha, int p);
+/* Tension tau (-1 light .. 1 strong) applied to a target value given its
+ * neighbours' values in the same parameter's sequence. */
+double emo_tension_value(const emo_rules *r, double tau, double prev,
+                         double cur, double next);
+/* Outer-lip thinning (mm) at tension tau for a lip opening lo (mm). */
+double emo_tension_thinning(const emo_rules *r, double tau, double lo);
+
+/* curves.c: monotone cubic Hermite (Fritsch-Carlson). */
+/* Tangent at the middle point of three (x0 < x1 < x2). */
+double emo_curve_tangent(double x0, double y0, double x1, double y1, double x2,
+                         double y2);
+/* Value at x in [x0, x1] of the Hermite cubic with end tangents m0, m1. */
+double emo_curve_eval(double x0, double y0, double m0, double x1, double y1,
+                      double m1, double x);
+
+/* fap.c */
+/* The mask of the FAPs a database drives (its mapping and the rules). */
+void emo_fap_mask(const emo_rules *r, uint8_t mask[EMOLIP_NFAPS]);
+/* FAP values of one frame from its labial parameters (mm): the mapping, then
+ * (if correlation) the correlation rules, and the tension thinning. ratio is
+ * the duration ratio of the phoneme sounding (rule 1 is stronger when slow).
+ * fapu holds MNS0, MW0, ENS0 in mm. */
+void emo_fap_compute(const emo_rules *r, const double fapu[3],
+                     const double lip[EMO_NL], double ratio, double tau,
+                     int correlation, int32_t fap[EMOLIP_NFAPS]);
 
 #endif /* EMOLIP_INTERNAL_H */

@@ -1,2 +1,862 @@
-/* lang_table.c: stub, being written. */
+/* lang_table.c: phoneme-to-viseme conversion tables (the model's section 4).
+ *
+ * A table maps each symbol of a phone set to a pause, to one database viseme
+ * or to two (a diphthong or an affricate, split in time), and gives every
+ * part articulatory features. A lookup resolves the viseme names against a
+ * database; a name the database lacks, or the placeholder '?', falls back to
+ * the database viseme of the same kind at the smallest feature distance
+ * (emo_feature_distance, features.c). The text format is specified in
+ * lang_tables/FORMAT.md; this file follows it section by section.
+ *
+ * Loading reads the file once, line by line, and keeps a sorted index of the
+ * symbols as it goes, so that a duplicate is reported at its own line and the
+ * first error of a file is always the one reported. The loaded table is
+ * immutable: entries sorted by symbol for binary search, plus the file order
+ * for enumeration. */
 #include "internal.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Documented in lang_tables/FORMAT.md. */
+#define LANG_MAX_ENTRIES 1024
+#define LANG_FORMAT_MIN 1
+#define LANG_FORMAT_MAX EMOLIP_LANG_FORMAT_VERSION
+
+/* ------------------------------------------------------------------------ */
+/* Symbols                                                                  */
+/* ------------------------------------------------------------------------ */
+
+static unsigned ascii_lower(unsigned c)
+{
+    return c >= 'A' && c <= 'Z' ? c + ('a' - 'A') : c;
+}
+
+/* Byte order of two symbols, ASCII letters folded to lower case if fold. */
+static int symbol_cmp(const char *a, const char *b, int fold)
+{
+    for (;; a++, b++) {
+        unsigned ca = (unsigned char)*a, cb = (unsigned char)*b;
+        if (fold) {
+            ca = ascii_lower(ca);
+            cb = ascii_lower(cb);
+        }
+        if (ca != cb)
+            return ca < cb ? -1 : 1;
+        if (ca == 0)
+            return 0;
+    }
+}
+
+static int hex_digit(int c)
+{
+    if (c >= '0' && c <= '9')
+        return c - '0';
+    if (c >= 'a' && c <= 'f')
+        return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F')
+        return c - 'A' + 10;
+    return -1;
+}
+
+/* Finds a symbol in the table: its index in lang->entries, or -1. */
+static int table_find(const emolip_lang *lang, const char *symbol)
+{
+    int lo = 0, hi = lang->nentries - 1;
+    while (lo <= hi) {
+        int mid = lo + (hi - lo) / 2;
+        int c = symbol_cmp(symbol, lang->entries[mid].symbol, lang->fold_case);
+        if (c == 0)
+            return mid;
+        if (c < 0)
+            hi = mid - 1;
+        else
+            lo = mid + 1;
+    }
+    return -1;
+}
+
+/* ------------------------------------------------------------------------ */
+/* The parser                                                               */
+/* ------------------------------------------------------------------------ */
+
+typedef struct parser {
+    emo_lines r;
+    char *err;
+    size_t errcap;
+    /* header */
+    char name[EMO_MAX_NAME];
+    char phoneset[sizeof(((emolip_lang *)0)->phoneset)];
+    int name_line, phoneset_line, fold_line, strip_line, default_line;
+    int fold_case, strip_stress;
+    char default_symbol[EMOLIP_MAX_SYMBOL];
+    /* entries in file order, the line of each, and their file indexes in
+     * symbol order */
+    emo_entry *ent;
+    int *line;
+    int *sorted;
+    int n, cap;
+} parser;
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+static int fail(parser *p, int status, const char *fmt, ...)
+{
+    char msg[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    return emo_err(p->err, p->errcap, status, "%s:%d: %s", p->r.source,
+                   p->r.line > 0 ? p->r.line : 1, msg);
+}
+
+/* Decodes a symbol token: "\xHH" (HH two hex digits, 21 to 7e) stands for
+ * that byte, everything else for itself. */
+static int decode_symbol(parser *p, const char *tok, char out[EMOLIP_MAX_SYMBOL])
+{
+    size_t n = 0;
+    for (const char *s = tok; *s;) {
+        int c = (unsigned char)*s;
+        int h1, h2;
+        if (c == '\\' && s[1] == 'x' && (h1 = hex_digit(s[2])) >= 0 &&
+            (h2 = hex_digit(s[3])) >= 0) {
+            c = h1 * 16 + h2;
+            if (c < 0x21 || c > 0x7e)
+                return fail(p, EMOLIP_ERR_PARSE,
+                            "symbol '%s': escape '\\x%c%c' is not a printable "
+                            "ASCII character (\\x21 to \\x7e)",
+                            tok, s[2], s[3]);
+            s += 4;
+        } else {
+            s++;
+        }
+        if (n + 1 >= EMOLIP_MAX_SYMBOL)
+            return fail(p, EMOLIP_ERR_LIMIT, "symbol '%s' is longer than %d bytes",
+                        tok, EMOLIP_MAX_SYMBOL - 1);
+        out[n++] = (char)c;
+    }
+    out[n] = '\0';
+    return EMOLIP_OK;
+}
+
+/* Parses "yes" or "no" into *out. */
+static int parse_yes_no(parser *p, int *out)
+{
+    if (p->r.ntok != 2)
+        return fail(p, EMOLIP_ERR_PARSE, "expected '%s yes' or '%s no'",
+                    p->r.tok[0], p->r.tok[0]);
+    if (strcmp(p->r.tok[1], "yes") == 0)
+        *out = 1;
+    else if (strcmp(p->r.tok[1], "no") == 0)
+        *out = 0;
+    else
+        return fail(p, EMOLIP_ERR_PARSE, "%s: expected yes or no, not '%s'",
+                    p->r.tok[0], p->r.tok[1]);
+    return EMOLIP_OK;
+}
+
+/* The first line: "emolip-lang VERSION". */
+static int parse_version(parser *p)
+{
+    long v;
+    if (strcmp(p->r.tok[0], "emolip-lang") != 0)
+        return fail(p, EMOLIP_ERR_PARSE,
+                    "not a language table: expected 'emolip-lang %d' first, "
+                    "found '%s'",
+                    LANG_FORMAT_MAX, p->r.tok[0]);
+    if (p->r.ntok != 2 || emo_parse_int(p->r.tok[1], &v) != 0)
+        return fail(p, EMOLIP_ERR_PARSE, "expected 'emolip-lang %d'",
+                    LANG_FORMAT_MAX);
+    if (v < LANG_FORMAT_MIN || v > LANG_FORMAT_MAX)
+        return fail(p, EMOLIP_ERR_VERSION,
+                    "unsupported language table format version %ld (this "
+                    "library reads %d to %d)",
+                    v, LANG_FORMAT_MIN, LANG_FORMAT_MAX);
+    return EMOLIP_OK;
+}
+
+static int once(parser *p, int *seen_line)
+{
+    if (*seen_line)
+        return fail(p, EMOLIP_ERR_PARSE, "'%s' given twice (first at line %d)",
+                    p->r.tok[0], *seen_line);
+    *seen_line = p->r.line;
+    return EMOLIP_OK;
+}
+
+/* A header line. Returns 1 if the line is not a directive (an entry). */
+static int parse_directive(parser *p)
+{
+    const char *kw = p->r.tok[0];
+    int rc;
+    int is_directive = strcmp(kw, "emolip-lang") == 0 || strcmp(kw, "name") == 0 ||
+                       strcmp(kw, "phoneset") == 0 || strcmp(kw, "fold-case") == 0 ||
+                       strcmp(kw, "strip-stress") == 0 || strcmp(kw, "default") == 0;
+    if (!is_directive)
+        return 1;
+    if (p->n > 0)
+        return fail(p, EMOLIP_ERR_PARSE,
+                    "'%s' must come before the first entry (line %d)", kw,
+                    p->line[0]);
+    if (strcmp(kw, "emolip-lang") == 0)
+        return fail(p, EMOLIP_ERR_PARSE, "'emolip-lang' may only be the first line");
+
+    if (strcmp(kw, "name") == 0) {
+        if ((rc = once(p, &p->name_line)) != 0)
+            return rc;
+        if (p->r.ntok != 2)
+            return fail(p, EMOLIP_ERR_PARSE, "expected 'name NAME' (one word)");
+        if (strlen(p->r.tok[1]) >= sizeof p->name)
+            return fail(p, EMOLIP_ERR_LIMIT, "name '%s' is longer than %d bytes",
+                        p->r.tok[1], (int)sizeof p->name - 1);
+        emo_strlcpy(p->name, p->r.tok[1], sizeof p->name);
+        return EMOLIP_OK;
+    }
+    if (strcmp(kw, "phoneset") == 0) {
+        if ((rc = once(p, &p->phoneset_line)) != 0)
+            return rc;
+        if (p->r.ntok < 2)
+            return fail(p, EMOLIP_ERR_PARSE, "expected 'phoneset DESCRIPTION'");
+        size_t len = 0;
+        for (int i = 1; i < p->r.ntok; i++) {
+            size_t k = strlen(p->r.tok[i]);
+            if (len + (i > 1) + k >= sizeof p->phoneset)
+                return fail(p, EMOLIP_ERR_LIMIT,
+                            "phoneset description longer than %d bytes",
+                            (int)sizeof p->phoneset - 1);
+            if (i > 1)
+                p->phoneset[len++] = ' ';
+            memcpy(p->phoneset + len, p->r.tok[i], k);
+            len += k;
+        }
+        p->phoneset[len] = '\0';
+        return EMOLIP_OK;
+    }
+    if (strcmp(kw, "fold-case") == 0) {
+        if ((rc = once(p, &p->fold_line)) != 0)
+            return rc;
+        return parse_yes_no(p, &p->fold_case);
+    }
+    if (strcmp(kw, "strip-stress") == 0) {
+        if ((rc = once(p, &p->strip_line)) != 0)
+            return rc;
+        return parse_yes_no(p, &p->strip_stress);
+    }
+    /* default */
+    if ((rc = once(p, &p->default_line)) != 0)
+        return rc;
+    if (p->r.ntok != 2)
+        return fail(p, EMOLIP_ERR_PARSE, "expected 'default SYMBOL'");
+    return decode_symbol(p, p->r.tok[1], p->default_symbol);
+}
+
+/* ---- entries ---- */
+
+enum feature_key {
+    KEY_HEIGHT,
+    KEY_BACK,
+    KEY_ROUND,
+    KEY_NASAL,
+    KEY_PLACE,
+    KEY_MANNER,
+    KEY_VOICE,
+    KEY_STRESS,
+    KEY_SPLIT,
+    KEY_COUNT_
+};
+
+static const struct {
+    const char *name;
+    unsigned kinds;   /* bit (1 << emolip_kind) for each kind that takes it */
+    int per_part;     /* a value for each viseme part, comma-separated */
+} feature_keys[KEY_COUNT_] = {
+    {"height", 1u << EMOLIP_KIND_VOWEL, 1},
+    {"back", 1u << EMOLIP_KIND_VOWEL, 1},
+    {"round", 1u << EMOLIP_KIND_VOWEL | 1u << EMOLIP_KIND_CONSONANT, 1},
+    {"nasal", 1u << EMOLIP_KIND_VOWEL, 1},
+    {"place", 1u << EMOLIP_KIND_CONSONANT, 1},
+    {"manner", 1u << EMOLIP_KIND_CONSONANT, 1},
+    {"voice", 1u << EMOLIP_KIND_CONSONANT, 1},
+    {"stress", 1u << EMOLIP_KIND_VOWEL, 0},
+    {"split", 1u << EMOLIP_KIND_VOWEL | 1u << EMOLIP_KIND_CONSONANT, 0},
+};
+
+static const char *const kind_names[] = {"pause", "vowel", "consonant"};
+
+static int parse_bit(parser *p, const char *sym, const char *key, const char *v,
+                     int *out)
+{
+    if (strcmp(v, "0") == 0)
+        *out = 0;
+    else if (strcmp(v, "1") == 0)
+        *out = 1;
+    else
+        return fail(p, EMOLIP_ERR_PARSE, "entry '%s': %s must be 0 or 1, not '%s'",
+                    sym, key, v);
+    return EMOLIP_OK;
+}
+
+/* Vowel height or backness: a name, or a number in [0, 1]. */
+static int parse_scale(parser *p, const char *sym, int key, const char *v,
+                       double *out)
+{
+    int bad = key == KEY_HEIGHT ? emo_height_parse(v, out) : emo_back_parse(v, out);
+    if (bad == 0)
+        return EMOLIP_OK;
+    double x;
+    if (emo_parse_double(v, &x) == 0)
+        return fail(p, EMOLIP_ERR_RANGE, "entry '%s': %s %s is outside [0, 1]", sym,
+                    feature_keys[key].name, v);
+    return fail(p, EMOLIP_ERR_PARSE,
+                key == KEY_HEIGHT
+                    ? "entry '%s': unknown height '%s' (expected close, near-close, "
+                      "close-mid, mid, open-mid, near-open, open or a number from "
+                      "0 to 1)"
+                    : "entry '%s': unknown back '%s' (expected front, near-front, "
+                      "central, near-back, back or a number from 0 to 1)",
+                sym, v);
+}
+
+/* One value of a per-part feature into f. */
+static int parse_part_value(parser *p, const char *sym, int key, const char *v,
+                            emo_features *f)
+{
+    switch (key) {
+    case KEY_HEIGHT:
+        return parse_scale(p, sym, key, v, &f->height);
+    case KEY_BACK:
+        return parse_scale(p, sym, key, v, &f->back);
+    case KEY_ROUND:
+        return parse_bit(p, sym, "round", v, &f->round);
+    case KEY_NASAL:
+        return parse_bit(p, sym, "nasal", v, &f->nasal);
+    case KEY_VOICE:
+        return parse_bit(p, sym, "voice", v, &f->voice);
+    case KEY_PLACE:
+        if ((f->place = emo_place_parse(v)) < 0)
+            return fail(p, EMOLIP_ERR_PARSE,
+                        "entry '%s': unknown place '%s' (expected bilabial, "
+                        "labiodental, dental, alveolar, postalveolar, retroflex, "
+                        "palatal, velar, uvular, glottal or labiovelar)",
+                        sym, v);
+        return EMOLIP_OK;
+    default: /* KEY_MANNER */
+        if ((f->manner = emo_manner_parse(v)) < 0)
+            return fail(p, EMOLIP_ERR_PARSE,
+                        "entry '%s': unknown manner '%s' (expected stop, nasal, "
+                        "fricative, affricate, approximant, lateral, trill or tap)",
+                        sym, v);
+        return EMOLIP_OK;
+    }
+}
+
+/* A "key=value" field of entry e (its kind and visemes already known). */
+static int parse_field(parser *p, emo_entry *e, const char *sym, const char *tok,
+                       unsigned *given)
+{
+    const char *eq = strchr(tok, '=');
+    if (!eq || eq == tok)
+        return fail(p, EMOLIP_ERR_PARSE, "entry '%s': expected key=value, found '%s'",
+                    sym, tok);
+    size_t klen = (size_t)(eq - tok);
+    const char *val = eq + 1;
+    int key = -1;
+    for (int k = 0; k < KEY_COUNT_; k++)
+        if (strlen(feature_keys[k].name) == klen &&
+            memcmp(feature_keys[k].name, tok, klen) == 0)
+            key = k;
+    if (key < 0 || !(feature_keys[key].kinds & (1u << e->kind))) {
+        static const char *const expected[] = {
+            "a pause takes none",
+            "a vowel takes height, back, round, nasal, stress and split",
+            "a consonant takes place, manner, voice, round and split"};
+        return fail(p, EMOLIP_ERR_PARSE,
+                    "entry '%s': unknown feature key '%.*s' for a %s (%s)", sym,
+                    (int)klen, tok, kind_names[e->kind], expected[e->kind]);
+    }
+    if (*given & (1u << key))
+        return fail(p, EMOLIP_ERR_PARSE, "entry '%s': %s given twice", sym,
+                    feature_keys[key].name);
+    *given |= 1u << key;
+    if (!*val)
+        return fail(p, EMOLIP_ERR_PARSE, "entry '%s': %s= has no value", sym,
+                    feature_keys[key].name);
+
+    if (key == KEY_STRESS)
+        return parse_bit(p, sym, "stress", val, &e->stress);
+    if (key == KEY_SPLIT) {
+        double s;
+        if (e->nvisemes != 2)
+            return fail(p, EMOLIP_ERR_PARSE,
+                        "entry '%s': split= needs two visemes joined with '+'", sym);
+        if (emo_parse_double(val, &s) != 0)
+            return fail(p, EMOLIP_ERR_PARSE, "entry '%s': split '%s' is not a number",
+                        sym, val);
+        if (!(s > 0.0 && s < 1.0))
+            return fail(p, EMOLIP_ERR_RANGE,
+                        "entry '%s': split %s is outside (0, 1)", sym, val);
+        e->split = s;
+        return EMOLIP_OK;
+    }
+
+    /* per-part: one value for every part, or one value per part */
+    int nparts = e->nvisemes;
+    char part[2][64];
+    int nval = 0;
+    for (const char *s = val;;) {
+        const char *comma = strchr(s, ',');
+        size_t len = comma ? (size_t)(comma - s) : strlen(s);
+        if (nval == 2 || len == 0)
+            return fail(p, EMOLIP_ERR_PARSE,
+                        "entry '%s': %s=%s: give one value, or one per viseme "
+                        "separated by a comma",
+                        sym, feature_keys[key].name, val);
+        if (len >= sizeof part[0])
+            return fail(p, EMOLIP_ERR_PARSE, "entry '%s': %s value '%.*s' is too long",
+                        sym, feature_keys[key].name, (int)len, s);
+        memcpy(part[nval], s, len);
+        part[nval][len] = '\0';
+        nval++;
+        if (!comma)
+            break;
+        s = comma + 1;
+    }
+    if (nval != 1 && nval != nparts)
+        return fail(p, EMOLIP_ERR_PARSE,
+                    "entry '%s': %s=%s gives %d values for %d viseme%s", sym,
+                    feature_keys[key].name, val, nval, nparts, nparts == 1 ? "" : "s");
+    for (int i = 0; i < nparts; i++) {
+        int rc = parse_part_value(p, sym, key, part[nval == 1 ? 0 : i], &e->feat[i]);
+        if (rc != 0)
+            return rc;
+    }
+    return EMOLIP_OK;
+}
+
+/* The VISEMES field: '-', or one or two names (or '?') joined with '+'. */
+static int parse_visemes(parser *p, emo_entry *e, const char *sym, const char *v)
+{
+    if (e->kind == EMOLIP_KIND_PAUSE) {
+        if (strcmp(v, "-") != 0)
+            return fail(p, EMOLIP_ERR_PARSE,
+                        "entry '%s': a pause takes '-' for its visemes, not '%s'",
+                        sym, v);
+        e->nvisemes = 0;
+        return EMOLIP_OK;
+    }
+    if (strcmp(v, "-") == 0)
+        return fail(p, EMOLIP_ERR_PARSE,
+                    "entry '%s': '-' is for pauses; a %s needs a viseme name or '?'",
+                    sym, kind_names[e->kind]);
+    const char *plus = strchr(v, '+');
+    if (plus && strchr(plus + 1, '+'))
+        return fail(p, EMOLIP_ERR_PARSE, "entry '%s': '%s': at most two visemes",
+                    sym, v);
+    size_t len[2];
+    const char *start[2] = {v, plus ? plus + 1 : NULL};
+    len[0] = plus ? (size_t)(plus - v) : strlen(v);
+    len[1] = plus ? strlen(plus + 1) : 0;
+    e->nvisemes = plus ? 2 : 1;
+    for (int i = 0; i < e->nvisemes; i++) {
+        if (len[i] == 0)
+            return fail(p, EMOLIP_ERR_PARSE, "entry '%s': empty viseme name in '%s'",
+                        sym, v);
+        if (len[i] >= EMO_MAX_NAME)
+            return fail(p, EMOLIP_ERR_LIMIT,
+                        "entry '%s': viseme name '%.*s' is longer than %d bytes", sym,
+                        (int)len[i], start[i], EMO_MAX_NAME - 1);
+        memcpy(e->viseme[i], start[i], len[i]);
+        e->viseme[i][len[i]] = '\0';
+    }
+    return EMOLIP_OK;
+}
+
+/* Checks that every part has the features its kind needs, and fills the
+ * optional ones with their defaults. */
+static int check_features(parser *p, emo_entry *e, const char *sym)
+{
+    for (int i = 0; i < e->nvisemes; i++) {
+        emo_features *f = &e->feat[i];
+        const char *missing = NULL;
+        if (e->kind == EMOLIP_KIND_VOWEL) {
+            if (f->height < 0)
+                missing = "height";
+            else if (f->back < 0)
+                missing = "back";
+            else if (f->round < 0)
+                missing = "round";
+            if (f->nasal < 0)
+                f->nasal = 0;
+        } else {
+            if (f->place < 0)
+                missing = "place";
+            else if (f->manner < 0)
+                missing = "manner";
+            else if (f->voice < 0)
+                missing = "voice";
+            if (f->round < 0)
+                f->round = 0;
+        }
+        if (missing)
+            return fail(p, EMOLIP_ERR_PARSE,
+                        e->kind == EMOLIP_KIND_VOWEL
+                            ? "entry '%s': vowel without %s= (a vowel needs height, "
+                              "back and round)"
+                            : "entry '%s': consonant without %s= (a consonant needs "
+                              "place, manner and voice)",
+                        sym, missing);
+    }
+    return EMOLIP_OK;
+}
+
+static void features_unset(emo_features *f, int kind)
+{
+    f->kind = kind;
+    f->height = -1.0;
+    f->back = -1.0;
+    f->round = -1;
+    f->nasal = -1;
+    f->place = -1;
+    f->manner = -1;
+    f->voice = -1;
+}
+
+/* Makes room for one more entry. */
+static int grow(parser *p)
+{
+    if (p->n < p->cap)
+        return EMOLIP_OK;
+    if (p->n >= LANG_MAX_ENTRIES)
+        return fail(p, EMOLIP_ERR_LIMIT, "more than %d entries", LANG_MAX_ENTRIES);
+    int ncap = p->cap ? p->cap * 2 : 64;
+    if (ncap > LANG_MAX_ENTRIES)
+        ncap = LANG_MAX_ENTRIES;
+    emo_entry *ent = realloc(p->ent, (size_t)ncap * sizeof *ent);
+    if (ent)
+        p->ent = ent;
+    int *line = realloc(p->line, (size_t)ncap * sizeof *line);
+    if (line)
+        p->line = line;
+    int *sorted = realloc(p->sorted, (size_t)ncap * sizeof *sorted);
+    if (sorted)
+        p->sorted = sorted;
+    if (!ent || !line || !sorted)
+        return fail(p, EMOLIP_ERR_NOMEM, "out of memory");
+    p->cap = ncap;
+    return EMOLIP_OK;
+}
+
+/* An entry line: SYMBOL KIND VISEMES [key=value ...]. */
+static int parse_entry(parser *p)
+{
+    int rc;
+    const char *sym = p->r.tok[0];
+    if (p->n == 0) {
+        if (!p->name_line)
+            return fail(p, EMOLIP_ERR_PARSE,
+                        "missing 'name' line (it comes before the first entry)");
+        if (!p->default_line)
+            return fail(p, EMOLIP_ERR_PARSE,
+                        "missing 'default' line (it comes before the first entry)");
+    }
+    if (p->r.ntok < 2)
+        return fail(p, EMOLIP_ERR_PARSE,
+                    "entry '%s': expected 'SYMBOL KIND VISEMES [key=value ...]'", sym);
+    if ((rc = grow(p)) != 0)
+        return rc;
+
+    emo_entry *e = &p->ent[p->n];
+    memset(e, 0, sizeof *e);
+    if ((rc = decode_symbol(p, sym, e->symbol)) != 0)
+        return rc;
+
+    e->kind = -1;
+    for (int k = 0; k < 3; k++)
+        if (strcmp(p->r.tok[1], kind_names[k]) == 0)
+            e->kind = k;
+    if (e->kind < 0)
+        return fail(p, EMOLIP_ERR_PARSE,
+                    "entry '%s': unknown kind '%s' (expected vowel, consonant or "
+                    "pause)",
+                    sym, p->r.tok[1]);
+    if (p->r.ntok < 3)
+        return fail(p, EMOLIP_ERR_PARSE,
+                    "entry '%s': expected 'SYMBOL KIND VISEMES [key=value ...]'", sym);
+    if ((rc = parse_visemes(p, e, sym, p->r.tok[2])) != 0)
+        return rc;
+
+    features_unset(&e->feat[0], e->kind);
+    features_unset(&e->feat[1], e->kind);
+    e->stress = -1;
+    e->split = e->nvisemes == 2 ? 0.5 : 1.0;
+    unsigned given = 0;
+    for (int i = 3; i < p->r.ntok; i++)
+        if ((rc = parse_field(p, e, sym, p->r.tok[i], &given)) != 0)
+            return rc;
+    if (e->kind != EMOLIP_KIND_PAUSE && (rc = check_features(p, e, sym)) != 0)
+        return rc;
+
+    /* insert into the symbol order, rejecting a duplicate */
+    int lo = 0, hi = p->n - 1;
+    while (lo <= hi) {
+        int mid = lo + (hi - lo) / 2;
+        int j = p->sorted[mid];
+        int c = symbol_cmp(e->symbol, p->ent[j].symbol, p->fold_case);
+        if (c == 0) {
+            if (strcmp(e->symbol, p->ent[j].symbol) != 0)
+                return fail(p, EMOLIP_ERR_PARSE,
+                            "duplicate symbol '%s': line %d has '%s' and the table "
+                            "folds case",
+                            sym, p->line[j], p->ent[j].symbol);
+            return fail(p, EMOLIP_ERR_PARSE, "duplicate symbol '%s' (first at line %d)",
+                        sym, p->line[j]);
+        }
+        if (c < 0)
+            hi = mid - 1;
+        else
+            lo = mid + 1;
+    }
+    memmove(p->sorted + lo + 1, p->sorted + lo, (size_t)(p->n - lo) * sizeof(int));
+    p->sorted[lo] = p->n;
+    p->line[p->n] = p->r.line;
+    p->n++;
+    return EMOLIP_OK;
+}
+
+static int parse(parser *p)
+{
+    int rc = emo_lines_next(&p->r, p->err, p->errcap);
+    if (rc < 0)
+        return rc;
+    if (rc == 0)
+        return fail(p, EMOLIP_ERR_PARSE, "empty file: expected 'emolip-lang %d'",
+                    LANG_FORMAT_MAX);
+    if ((rc = parse_version(p)) != 0)
+        return rc;
+    while ((rc = emo_lines_next(&p->r, p->err, p->errcap)) > 0) {
+        rc = parse_directive(p);
+        if (rc == 1)
+            rc = parse_entry(p);
+        if (rc != 0)
+            return rc;
+    }
+    if (rc < 0)
+        return rc;
+    if (p->n == 0) {
+        if (!p->name_line)
+            return fail(p, EMOLIP_ERR_PARSE, "missing 'name' line");
+        if (!p->default_line)
+            return fail(p, EMOLIP_ERR_PARSE, "missing 'default' line");
+        return fail(p, EMOLIP_ERR_PARSE, "the table has no entries");
+    }
+    return EMOLIP_OK;
+}
+
+/* Moves the parsed entries into a new table. */
+static int build(parser *p, emolip_lang **out)
+{
+    emolip_lang *lang = calloc(1, sizeof *lang);
+    if (!lang)
+        return fail(p, EMOLIP_ERR_NOMEM, "out of memory");
+    lang->entries = malloc((size_t)p->n * sizeof *lang->entries);
+    lang->file_order = malloc((size_t)p->n * sizeof *lang->file_order);
+    if (!lang->entries || !lang->file_order) {
+        emolip_lang_free(lang);
+        return fail(p, EMOLIP_ERR_NOMEM, "out of memory");
+    }
+    for (int k = 0; k < p->n; k++) {
+        lang->entries[k] = p->ent[p->sorted[k]];
+        lang->file_order[p->sorted[k]] = k;
+    }
+    lang->nentries = p->n;
+    lang->fold_case = p->fold_case;
+    lang->strip_stress = p->strip_stress;
+    emo_strlcpy(lang->name, p->name, sizeof lang->name);
+    emo_strlcpy(lang->phoneset, p->phoneset, sizeof lang->phoneset);
+    lang->default_entry = table_find(lang, p->default_symbol);
+    if (lang->default_entry < 0) {
+        emolip_lang_free(lang);
+        return emo_err(p->err, p->errcap, EMOLIP_ERR_PARSE,
+                       "%s:%d: default '%s' is not an entry of the table",
+                       p->r.source, p->default_line, p->default_symbol);
+    }
+    *out = lang;
+    return EMOLIP_OK;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Public: loading                                                          */
+/* ------------------------------------------------------------------------ */
+
+int emolip_lang_load_mem(emolip_lang **out, const char *data, size_t len,
+                         const char *source_name, char *err, size_t errcap)
+{
+    if (err && errcap > 0)
+        err[0] = '\0';
+    if (!out)
+        return emo_err(err, errcap, EMOLIP_ERR_ARG, "no output handle given");
+    *out = NULL;
+    if (!data && len > 0)
+        return emo_err(err, errcap, EMOLIP_ERR_ARG, "no data given");
+    if (len > EMO_MAX_FILE_BYTES)
+        return emo_err(err, errcap, EMOLIP_ERR_LIMIT, "%s: larger than %u bytes",
+                       source_name ? source_name : "<memory>", EMO_MAX_FILE_BYTES);
+
+    parser *p = calloc(1, sizeof *p);
+    if (!p)
+        return emo_err(err, errcap, EMOLIP_ERR_NOMEM, "out of memory");
+    emo_lines_init(&p->r, data, len, source_name);
+    p->err = err;
+    p->errcap = errcap;
+    int rc = parse(p);
+    if (rc == EMOLIP_OK)
+        rc = build(p, out);
+    free(p->ent);
+    free(p->line);
+    free(p->sorted);
+    free(p);
+    return rc;
+}
+
+int emolip_lang_load(emolip_lang **out, const char *path, char *err,
+                     size_t errcap)
+{
+    if (err && errcap > 0)
+        err[0] = '\0';
+    if (!out)
+        return emo_err(err, errcap, EMOLIP_ERR_ARG, "no output handle given");
+    *out = NULL;
+    char *data;
+    size_t len;
+    int rc = emo_read_file(path, &data, &len, err, errcap);
+    if (rc != EMOLIP_OK)
+        return rc;
+    rc = emolip_lang_load_mem(out, data, len, path, err, errcap);
+    free(data);
+    return rc;
+}
+
+void emolip_lang_free(emolip_lang *lang)
+{
+    if (!lang)
+        return;
+    free(lang->entries);
+    free(lang->file_order);
+    free(lang);
+}
+
+/* ------------------------------------------------------------------------ */
+/* Public: introspection                                                    */
+/* ------------------------------------------------------------------------ */
+
+const char *emolip_lang_name(const emolip_lang *lang)
+{
+    return lang ? lang->name : NULL;
+}
+
+const char *emolip_lang_phoneset(const emolip_lang *lang)
+{
+    return lang ? lang->phoneset : NULL;
+}
+
+int emolip_lang_symbol_count(const emolip_lang *lang)
+{
+    return lang ? lang->nentries : EMOLIP_ERR_ARG;
+}
+
+const char *emolip_lang_symbol(const emolip_lang *lang, int index)
+{
+    if (!lang || index < 0 || index >= lang->nentries)
+        return NULL;
+    return lang->entries[lang->file_order[index]].symbol;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Public: lookup                                                           */
+/* ------------------------------------------------------------------------ */
+
+/* The database viseme for part i of entry e: the viseme the table names, if
+ * db has one of that name and of the entry's kind; otherwise the viseme of
+ * that kind nearest by features (the first in database order on a tie).
+ * Sets *nearest when it falls back; returns -1 if db has no viseme of the
+ * kind at all. */
+static int resolve_part(const emolip_db *db, const emo_entry *e, int i,
+                        int *nearest)
+{
+    const char *name = e->viseme[i];
+    if (strcmp(name, "?") != 0)
+        for (int v = 0; v < db->nvisemes; v++)
+            if (db->vis[v].kind == e->kind && strcmp(db->vis[v].name, name) == 0)
+                return v;
+    *nearest = 1;
+    int best = -1;
+    double best_d = 0.0;
+    for (int v = 0; v < db->nvisemes; v++) {
+        if (db->vis[v].kind != e->kind)
+            continue;
+        emo_features f = db->vis[v].feat;
+        f.kind = db->vis[v].kind;
+        double d = emo_feature_distance(&e->feat[i], &f);
+        if (best < 0 || d < best_d) {
+            best = v;
+            best_d = d;
+        }
+    }
+    return best;
+}
+
+int emolip_lang_lookup(const emolip_lang *lang, const emolip_db *db,
+                       const char *symbol, emolip_lookup *out)
+{
+    if (!out)
+        return EMOLIP_ERR_ARG;
+    memset(out, 0, sizeof *out);
+    out->viseme[0] = out->viseme[1] = -1;
+    out->stress = -1;
+    out->split = 1.0;
+    if (!lang || !db || !symbol)
+        return EMOLIP_ERR_ARG;
+
+    int source = EMOLIP_SOURCE_TABLE;
+    int digit_stress = -1;
+    int idx = table_find(lang, symbol);
+    if (idx < 0 && lang->strip_stress) {
+        size_t n = strlen(symbol);
+        if (n >= 2 && n <= EMOLIP_MAX_SYMBOL && symbol[n - 1] >= '0' &&
+            symbol[n - 1] <= '2') {
+            char base[EMOLIP_MAX_SYMBOL];
+            memcpy(base, symbol, n - 1);
+            base[n - 1] = '\0';
+            idx = table_find(lang, base);
+            digit_stress = symbol[n - 1] != '0';
+        }
+    }
+    if (idx < 0) {
+        idx = lang->default_entry;
+        source = EMOLIP_SOURCE_UNKNOWN;
+        digit_stress = -1;
+    }
+
+    const emo_entry *e = &lang->entries[idx];
+    out->kind = e->kind;
+    out->nvisemes = e->nvisemes;
+    out->stress = e->stress;
+    if (e->kind == EMOLIP_KIND_VOWEL && digit_stress >= 0)
+        out->stress = digit_stress;
+    out->split = e->split;
+    int nearest = 0;
+    for (int i = 0; i < e->nvisemes; i++) {
+        out->viseme[i] = resolve_part(db, e, i, &nearest);
+        if (out->viseme[i] < 0) {
+            out->viseme[0] = out->viseme[1] = -1;
+            return EMOLIP_ERR_NOT_FOUND;
+        }
+    }
+    out->source = nearest && source == EMOLIP_SOURCE_TABLE ? EMOLIP_SOURCE_NEAREST
+                                                           : source;
+    return EMOLIP_OK;
+}

@@ -1,2 +1,890 @@
-/* session.c: stub, being written. */
+/* session.c: one utterance stream, the model's pipeline end to end.
+ *
+ * push:  symbol -> lookup (lang_table.c) -> segments (one per viseme) with
+ *        their raw targets (emotion.c); vowel and pause segments are anchors.
+ * When an anchor arrives, the stretch before it is complete:
+ *        coarticulation (coarticulation.c) fixes its consonants and the near
+ *        points of its vowels; the segments before the anchor are final:
+ *        speech rate (speech_rate.c) and articulation (expressivity.c) scale
+ *        them, and their points go to the per-parameter tracks.
+ * Tracks: a point's tension value (expressivity.c) needs its next point; a
+ *        curve interval (curves.c) needs the tangents at both ends, so the
+ *        two points after it. A frame is released as soon as every track has
+ *        those: nothing that can still arrive could change it.
+ * pull:  the curves sampled at index / fps -> FAPs and correlation rules
+ *        (fap.c) -> emolip_frame.
+ *
+ * Everything is a function of the phoneme sequence alone, computed in the
+ * same order whatever the blocks the phonemes came in, so the frames are
+ * the same to the byte. What was consumed is dropped, so memory holds only
+ * the lookahead. */
 #include "internal.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define COMPACT_MIN 256
+
+/* A target point of one parameter's track. */
+typedef struct track_pt {
+    double t;     /* seconds */
+    double v;     /* value before tension (mm) */
+    double q;     /* value after tension: what the curve goes through */
+    int fixed;    /* rest points of pauses and the ends: tension leaves them */
+} track_pt;
+
+typedef struct track {
+    track_pt *pt;
+    size_t n, cap;   /* points in pt[] */
+    int64_t base;    /* absolute index of pt[0] */
+    int64_t posted;  /* absolute count of points whose q is final */
+    int64_t cursor;  /* absolute index k of the interval of the last frame */
+} track;
+
+struct emolip_session {
+    const emolip_db *db;
+    const emolip_lang *lang;
+
+    /* settings */
+    double fps, tension, articulation, rate;
+    double fapu[3];
+    int coarticulation, correlation, info;
+    double m[EMO_NE][EMO_NL];
+    uint8_t mask[EMOLIP_NFAPS];
+
+    /* state */
+    int started, finished;
+    int64_t nphonemes;      /* phonemes pushed */
+    int64_t nnearest, nunknown;
+    double clock;           /* end of the last pushed phoneme (s) */
+
+    emo_seg *seg;           /* segments seg_base .. seg_base + nseg - 1 */
+    size_t nseg, segcap;
+    int64_t seg_base;
+    int64_t scanned;        /* segments examined for anchors */
+    int64_t anchor;         /* last anchor (or cluster cut), -1 at the start */
+    int64_t resolved;       /* segments below are final and in the tracks */
+    int64_t frame_seg;      /* segment under the last frame */
+    int64_t info_seg;       /* next segment whose info is to be queued */
+
+    track tr[EMO_NL];
+
+    int64_t nframes_out;    /* frames pulled */
+    int64_t total_frames;   /* after finish */
+
+    emolip_phoneme_info *infoq;
+    size_t ninfo, infocap, infohead;
+
+    char error[256];
+    char warning[256];
+};
+
+/* ---- errors ---------------------------------------------------------- */
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+static int fail(emolip_session *s, int status, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(s->error, sizeof s->error, fmt, ap);
+    va_end(ap);
+    return status;
+}
+
+/* ---- growable arrays --------------------------------------------------- */
+
+static int grow(void **p, size_t *cap, size_t need, size_t size)
+{
+    if (need <= *cap)
+        return 0;
+    size_t ncap = *cap ? *cap : 16;
+    while (ncap < need)
+        ncap *= 2;
+    void *np = realloc(*p, ncap * size);
+    if (!np)
+        return -1;
+    *p = np;
+    *cap = ncap;
+    return 0;
+}
+
+static emo_seg *seg_at(const emolip_session *s, int64_t i)
+{
+    return &s->seg[i - s->seg_base];
+}
+
+static track_pt *pt_at(const track *t, int64_t i) { return &t->pt[i - t->base]; }
+
+static int64_t seg_end(const emolip_session *s)
+{
+    return s->seg_base + (int64_t)s->nseg;
+}
+
+static int64_t track_end(const track *t) { return t->base + (int64_t)t->n; }
+
+static int track_add(track *t, double time, double v, int fixed)
+{
+    if (t->n > 0) {
+        /* keep times strictly increasing (coinciding targets of zero-length
+         * stretches) */
+        double last = t->pt[t->n - 1].t;
+        if (time <= last)
+            time = last + 1e-6;
+    }
+    if (grow((void **)&t->pt, &t->cap, t->n + 1, sizeof *t->pt))
+        return -1;
+    t->pt[t->n++] = (track_pt){time, v, v, fixed};
+    return 0;
+}
+
+/* ---- creation and settings ----------------------------------------------- */
+
+static void clear_stream(emolip_session *s)
+{
+    s->started = s->finished = 0;
+    s->nphonemes = s->nnearest = s->nunknown = 0;
+    s->clock = 0.0;
+    s->nseg = 0;
+    s->seg_base = 0;
+    s->scanned = 0;
+    s->anchor = -1;
+    s->resolved = 0;
+    s->frame_seg = 0;
+    s->info_seg = 0;
+    for (int p = 0; p < EMO_NL; p++) {
+        track *t = &s->tr[p];
+        t->n = 0;
+        t->base = 0;
+        t->posted = 0;
+        t->cursor = 0;
+    }
+    s->nframes_out = 0;
+    s->total_frames = -1;
+    s->ninfo = s->infohead = 0;
+    s->error[0] = s->warning[0] = '\0';
+}
+
+/* Every track starts at rest at time 0. */
+static int start_tracks(emolip_session *s)
+{
+    for (int p = 0; p < EMO_NL; p++)
+        if (track_add(&s->tr[p], 0.0, 0.0, 1))
+            return -1;
+    return 0;
+}
+
+int emolip_session_new(emolip_session **out, const emolip_db *db,
+                       const emolip_lang *lang)
+{
+    if (!out)
+        return EMOLIP_ERR_ARG;
+    *out = NULL;
+    if (!db || !lang)
+        return EMOLIP_ERR_ARG;
+    emolip_session *s = calloc(1, sizeof *s);
+    if (!s)
+        return EMOLIP_ERR_NOMEM;
+    s->db = db;
+    s->lang = lang;
+    s->fps = 25.0;
+    s->tension = 0.0;
+    s->articulation = 0.0;
+    s->rate = 0.0;
+    for (int i = 0; i < 3; i++)
+        s->fapu[i] = db->rules.fapu[i];
+    s->coarticulation = 1;
+    s->correlation = 1;
+    s->info = 0;
+    for (int p = 0; p < EMO_NL; p++)
+        s->m[EMOLIP_EMOTION_NEUTRAL][p] = 1.0;
+    emo_fap_mask(&db->rules, s->mask);
+    clear_stream(s);
+    if (start_tracks(s)) {
+        emolip_session_free(s);
+        return EMOLIP_ERR_NOMEM;
+    }
+    *out = s;
+    return EMOLIP_OK;
+}
+
+void emolip_session_free(emolip_session *s)
+{
+    if (!s)
+        return;
+    free(s->seg);
+    for (int p = 0; p < EMO_NL; p++)
+        free(s->tr[p].pt);
+    free(s->infoq);
+    free(s);
+}
+
+int emolip_session_reset(emolip_session *s)
+{
+    if (!s)
+        return EMOLIP_ERR_ARG;
+    clear_stream(s);
+    if (start_tracks(s))
+        return fail(s, EMOLIP_ERR_NOMEM, "out of memory");
+    return EMOLIP_OK;
+}
+
+static int check_emotion_rows(emolip_session *s, const double m[EMO_NE][EMO_NL])
+{
+    for (int e = 0; e < EMO_NE; e++)
+        for (int p = 0; p < EMO_NL; p++)
+            if (m[e][p] != 0.0 && !s->db->has_emotion[e])
+                return fail(s, EMOLIP_ERR_NOT_FOUND,
+                            "the database '%s' has no %s targets", s->db->name,
+                            emolip_emotion_id_name(e));
+    return EMOLIP_OK;
+}
+
+static int in_range(double v, double lo, double hi)
+{
+    return isfinite(v) && v >= lo && v <= hi;
+}
+
+static int set_flag(emolip_session *s, int *flag, double v, const char *name)
+{
+    if (v != 0.0 && v != 1.0)
+        return fail(s, EMOLIP_ERR_RANGE, "%s must be 0 or 1, not %g", name, v);
+    *flag = (int)v;
+    return EMOLIP_OK;
+}
+
+int emolip_session_set(emolip_session *s, int param, double v)
+{
+    if (!s)
+        return EMOLIP_ERR_ARG;
+    if (s->started)
+        return fail(s, EMOLIP_ERR_STATE,
+                    "settings cannot change once phonemes have been pushed "
+                    "(reset the session first)");
+    switch (param) {
+    case EMOLIP_PARAM_FPS:
+        if (!in_range(v, 1.0, 1000.0))
+            return fail(s, EMOLIP_ERR_RANGE, "frame rate %g outside 1..1000", v);
+        s->fps = v;
+        return EMOLIP_OK;
+    case EMOLIP_PARAM_EMOTION: {
+        if (!in_range(v, 0, EMO_NE - 1) || v != floor(v))
+            return fail(s, EMOLIP_ERR_RANGE, "emotion %g is not a recorded emotion id",
+                        v);
+        double m[EMO_NE][EMO_NL] = {{0}};
+        for (int p = 0; p < EMO_NL; p++)
+            m[(int)v][p] = 1.0;
+        int rc = check_emotion_rows(s, m);
+        if (rc == EMOLIP_OK)
+            memcpy(s->m, m, sizeof m);
+        return rc;
+    }
+    case EMOLIP_PARAM_TENSION:
+        if (!in_range(v, -1.0, 1.0))
+            return fail(s, EMOLIP_ERR_RANGE, "tension %g outside -1..1", v);
+        s->tension = v;
+        return EMOLIP_OK;
+    case EMOLIP_PARAM_ARTICULATION:
+        if (!in_range(v, -1.0, 1.0))
+            return fail(s, EMOLIP_ERR_RANGE, "articulation %g outside -1..1", v);
+        s->articulation = v;
+        return EMOLIP_OK;
+    case EMOLIP_PARAM_RATE:
+        if (!(v == 0.0 || in_range(v, 0.1, 10.0)))
+            return fail(s, EMOLIP_ERR_RANGE,
+                        "speech rate %g: 0 (from the durations) or 0.1..10", v);
+        s->rate = v;
+        return EMOLIP_OK;
+    case EMOLIP_PARAM_FAPU_MNS0:
+    case EMOLIP_PARAM_FAPU_MW0:
+    case EMOLIP_PARAM_FAPU_ENS0:
+        if (!in_range(v, 1.0, 1000.0))
+            return fail(s, EMOLIP_ERR_RANGE, "FAPU distance %g mm outside 1..1000", v);
+        s->fapu[param - EMOLIP_PARAM_FAPU_MNS0] = v;
+        return EMOLIP_OK;
+    case EMOLIP_PARAM_COARTICULATION:
+        return set_flag(s, &s->coarticulation, v, "coarticulation");
+    case EMOLIP_PARAM_CORRELATION:
+        return set_flag(s, &s->correlation, v, "correlation");
+    case EMOLIP_PARAM_INFO:
+        return set_flag(s, &s->info, v, "info");
+    default:
+        return fail(s, EMOLIP_ERR_ARG, "unknown session parameter %d", param);
+    }
+}
+
+int emolip_session_get(const emolip_session *s, int param, double *v)
+{
+    if (!s || !v)
+        return EMOLIP_ERR_ARG;
+    switch (param) {
+    case EMOLIP_PARAM_FPS: *v = s->fps; return EMOLIP_OK;
+    case EMOLIP_PARAM_EMOTION:
+        /* the recorded emotion, or -1 for a mixture */
+        for (int e = 0; e < EMO_NE; e++) {
+            int pure = 1;
+            for (int r = 0; r < EMO_NE && pure; r++)
+                for (int p = 0; p < EMO_NL && pure; p++)
+                    pure = s->m[r][p] == (r == e ? 1.0 : 0.0);
+            if (pure) {
+                *v = e;
+                return EMOLIP_OK;
+            }
+        }
+        *v = -1;
+        return EMOLIP_OK;
+    case EMOLIP_PARAM_TENSION: *v = s->tension; return EMOLIP_OK;
+    case EMOLIP_PARAM_ARTICULATION: *v = s->articulation; return EMOLIP_OK;
+    case EMOLIP_PARAM_RATE: *v = s->rate; return EMOLIP_OK;
+    case EMOLIP_PARAM_FAPU_MNS0:
+    case EMOLIP_PARAM_FAPU_MW0:
+    case EMOLIP_PARAM_FAPU_ENS0: *v = s->fapu[param - EMOLIP_PARAM_FAPU_MNS0]; return EMOLIP_OK;
+    case EMOLIP_PARAM_COARTICULATION: *v = s->coarticulation; return EMOLIP_OK;
+    case EMOLIP_PARAM_CORRELATION: *v = s->correlation; return EMOLIP_OK;
+    case EMOLIP_PARAM_INFO: *v = s->info; return EMOLIP_OK;
+    default: return EMOLIP_ERR_ARG;
+    }
+}
+
+int emolip_session_set_emotion(emolip_session *s, const emolip_emotion *e)
+{
+    if (!s || !e)
+        return EMOLIP_ERR_ARG;
+    if (s->started)
+        return fail(s, EMOLIP_ERR_STATE,
+                    "the emotion cannot change once phonemes have been pushed");
+    int rc = check_emotion_rows(s, e->m);
+    if (rc == EMOLIP_OK)
+        memcpy(s->m, e->m, sizeof s->m);
+    return rc;
+}
+
+/* ---- finalising segments ------------------------------------------------- */
+
+/* Queues the info of every phoneme whose points all have their final
+ * (tension) values. */
+static int queue_infos(emolip_session *s)
+{
+    while (s->info_seg < s->resolved) {
+        emo_seg *first = seg_at(s, s->info_seg);
+        int64_t nparts = first->nparts;
+        if (s->info_seg + nparts > s->resolved)
+            return 0;
+        /* ready when each track has posted past the phoneme's last point */
+        for (int64_t j = 0; j < nparts; j++) {
+            emo_seg *g = seg_at(s, s->info_seg + j);
+            for (int p = 0; p < EMO_NL; p++)
+                if (s->tr[p].posted < g->pt0[p] + g->npts)
+                    return 0;
+        }
+        if (s->info) {
+            if (grow((void **)&s->infoq, &s->infocap, s->ninfo + 1, sizeof *s->infoq))
+                return -1;
+            emolip_phoneme_info *in = &s->infoq[s->ninfo++];
+            memset(in, 0, sizeof *in);
+            in->index = first->phoneme;
+            in->start = first->start;
+            in->kind = first->kind;
+            in->source = first->source;
+            in->nvisemes = first->kind == EMOLIP_KIND_PAUSE ? 0 : (int32_t)nparts;
+            in->viseme[0] = in->viseme[1] = -1;
+            in->context[0] = first->ctx[0];
+            in->context[1] = first->ctx[1];
+            in->stressed = first->stressed;
+            in->rate_factor = first->rate;
+            for (int p = 0; p < EMO_NL; p++)
+                in->k[p] = first->k[p];
+            double dur = 0.0;
+            int nt = 0;
+            for (int64_t j = 0; j < nparts; j++) {
+                emo_seg *g = seg_at(s, s->info_seg + j);
+                dur += g->dur;
+                in->viseme[j] = g->viseme;
+                for (int p = 0; p < EMO_NL; p++) {
+                    for (int i = 0; i < g->npts; i++) {
+                        const track_pt *tp = pt_at(&s->tr[p], g->pt0[p] + i);
+                        in->target_time[p][nt + i] = tp->t;
+                        in->target_value[p][nt + i] = tp->q;
+                    }
+                }
+                nt += g->npts;
+            }
+            in->duration = dur;
+            in->ntargets = nt;
+            emo_strlcpy(in->symbol, first->symbol, sizeof in->symbol);
+        }
+        s->info_seg += nparts;
+    }
+    return 0;
+}
+
+/* Computes the tension values that became final. */
+static void post_tracks(emolip_session *s)
+{
+    for (int p = 0; p < EMO_NL; p++) {
+        track *t = &s->tr[p];
+        int64_t end = track_end(t);
+        while (t->posted < end) {
+            int64_t j = t->posted;
+            track_pt *x = pt_at(t, j);
+            if (!x->fixed && s->tension != 0.0) {
+                if (j + 1 >= end)
+                    break; /* needs its next point */
+                const track_pt *a = pt_at(t, j - 1), *b = pt_at(t, j + 1);
+                x->q = emo_tension_value(&s->db->rules, s->tension, a->v, x->v, b->v);
+            }
+            t->posted++;
+        }
+    }
+}
+
+/* Applies speech rate and articulation to a segment and moves its points to
+ * the tracks; the segment remembers where they went (for the info). */
+static int finalise(emolip_session *s, emo_seg *g)
+{
+    for (int p = 0; p < EMO_NL; p++) {
+        double gain = g->kind == EMOLIP_KIND_PAUSE
+                          ? 0.0
+                          : g->rate * emo_articulation_gain(&s->db->rules,
+                                                            s->articulation, p);
+        track *t = &s->tr[p];
+        g->pt0[p] = track_end(t);
+        for (int i = 0; i < g->npts; i++)
+            if (track_add(t, g->t[p][i], g->v[p][i] * gain,
+                          g->kind == EMOLIP_KIND_PAUSE))
+                return -1;
+    }
+    return 0;
+}
+
+static int finalise_upto(emolip_session *s, int64_t end)
+{
+    for (; s->resolved < end; s->resolved++)
+        if (finalise(s, seg_at(s, s->resolved)))
+            return -1;
+    return 0;
+}
+
+static int is_anchor(const emo_seg *g)
+{
+    return g->kind == EMOLIP_KIND_VOWEL || g->kind == EMOLIP_KIND_PAUSE;
+}
+
+/* Coarticulation of the stretch between the last anchor and segment `to`
+ * (exclusive); v2 is the anchor closing it, or NULL. */
+static void stretch(emolip_session *s, int64_t to, emo_seg *v2)
+{
+    emo_seg *v1 = NULL;
+    if (s->anchor >= 0 && seg_at(s, s->anchor)->kind == EMOLIP_KIND_VOWEL)
+        v1 = seg_at(s, s->anchor);
+    int64_t c0 = s->anchor + 1;
+    if (to > c0)
+        emo_coarticulate(s->db, s->m, v1, seg_at(s, c0), (int)(to - c0), v2,
+                         s->coarticulation);
+}
+
+/* Examines the new segments: each anchor closes a stretch. */
+static int advance(emolip_session *s)
+{
+    int64_t end = seg_end(s);
+    for (; s->scanned < end; s->scanned++) {
+        int64_t i = s->scanned;
+        emo_seg *g = seg_at(s, i);
+        if (is_anchor(g)) {
+            stretch(s, i, g->kind == EMOLIP_KIND_VOWEL ? g : NULL);
+            /* a vowel's P3 waits for the next stretch; a pause is final */
+            if (finalise_upto(s, g->kind == EMOLIP_KIND_PAUSE ? i + 1 : i))
+                return -1;
+            s->anchor = i;
+        } else if (i - s->anchor >= EMO_MAX_CLUSTER) {
+            /* a cluster too long: close it as if a pause followed */
+            stretch(s, i + 1, NULL);
+            if (finalise_upto(s, i + 1))
+                return -1;
+            s->anchor = i;
+        }
+    }
+    post_tracks(s);
+    return queue_infos(s);
+}
+
+/* ---- push ------------------------------------------------------------------ */
+
+static int add_segment(emolip_session *s, const emo_seg *g)
+{
+    if (grow((void **)&s->seg, &s->segcap, s->nseg + 1, sizeof *s->seg))
+        return -1;
+    s->seg[s->nseg++] = *g;
+    return 0;
+}
+
+static void pause_targets(const emo_rules *r, emo_seg *g)
+{
+    double hold = r->pause_hold;
+    g->npts = g->dur >= 2.0 * hold ? 2 : 1;
+    for (int p = 0; p < EMO_NL; p++) {
+        g->k[p] = NAN;
+        if (g->npts == 2) {
+            g->t[p][0] = g->start + hold;
+            g->t[p][1] = g->start + g->dur - hold;
+        } else {
+            g->t[p][0] = g->start + 0.5 * g->dur;
+        }
+        g->v[p][0] = g->v[p][1] = 0.0;
+    }
+    g->ctx[0] = g->ctx[1] = -1;
+}
+
+static void warn(emolip_session *s, const char *symbol, const emolip_lookup *lk)
+{
+    const emolip_db *db = s->db;
+    const char *v0 = lk->nvisemes > 0 ? db->vis[lk->viseme[0]].name : "pause";
+    if (lk->source == EMOLIP_SOURCE_UNKNOWN) {
+        s->nunknown++;
+        snprintf(s->warning, sizeof s->warning,
+                 "phoneme %lld '%s' is not in table '%s': using '%s'",
+                 (long long)s->nphonemes, symbol, s->lang->name, v0);
+    } else if (lk->source == EMOLIP_SOURCE_NEAREST) {
+        s->nnearest++;
+        snprintf(s->warning, sizeof s->warning,
+                 "phoneme %lld '%s': no exact viseme in database '%s': nearest '%s'%s%s",
+                 (long long)s->nphonemes, symbol, db->name, v0,
+                 lk->nvisemes > 1 ? "+" : "",
+                 lk->nvisemes > 1 ? db->vis[lk->viseme[1]].name : "");
+    }
+}
+
+static int push_one(emolip_session *s, const char *symbol, double duration,
+                    int32_t stress)
+{
+    if (!symbol || !*symbol)
+        return fail(s, EMOLIP_ERR_ARG, "phoneme %lld: empty symbol",
+                    (long long)s->nphonemes);
+    if (strlen(symbol) >= EMOLIP_MAX_SYMBOL)
+        return fail(s, EMOLIP_ERR_ARG, "phoneme %lld: symbol longer than %d bytes",
+                    (long long)s->nphonemes, EMOLIP_MAX_SYMBOL - 1);
+    if (!isfinite(duration) || duration < 0.0 || duration > 60.0)
+        return fail(s, EMOLIP_ERR_RANGE,
+                    "phoneme %lld '%s': duration %g s is not a number of seconds "
+                    "in 0..60",
+                    (long long)s->nphonemes, symbol, duration);
+    if (s->clock + duration > EMOLIP_MAX_UTTERANCE_S)
+        return fail(s, EMOLIP_ERR_RANGE,
+                    "phoneme %lld: the utterance would exceed %.0f s; reset the "
+                    "session to start a new one",
+                    (long long)s->nphonemes, EMOLIP_MAX_UTTERANCE_S);
+    if (stress < EMOLIP_STRESS_AUTO || stress > EMOLIP_STRESS_YES)
+        return fail(s, EMOLIP_ERR_ARG, "phoneme %lld: stress %d is not -1, 0 or 1",
+                    (long long)s->nphonemes, (int)stress);
+    if (s->finished)
+        return fail(s, EMOLIP_ERR_STATE,
+                    "push after finish: reset the session to start a new utterance");
+
+    emolip_lookup lk;
+    int rc = emolip_lang_lookup(s->lang, s->db, symbol, &lk);
+    if (rc < 0)
+        return fail(s, rc, "phoneme %lld '%s': lookup failed: %s",
+                    (long long)s->nphonemes, symbol, emolip_status_str(rc));
+    warn(s, symbol, &lk);
+    s->started = 1;
+
+    int stressed = stress != EMOLIP_STRESS_AUTO ? stress : lk.stress != 0;
+    int nparts = lk.nvisemes > 0 ? lk.nvisemes : 1;
+    double start = s->clock;
+    s->clock += duration;
+    int64_t index = s->nphonemes++;
+    if (duration == 0.0)
+        return EMOLIP_OK; /* no time to show anything: counted, no targets */
+
+    /* the reference duration of the whole phoneme, for its speech rate */
+    double ref = 0.0;
+    for (int j = 0; j < lk.nvisemes; j++) {
+        int v = lk.viseme[j];
+        int slot = s->db->vis[v].kind == EMOLIP_KIND_VOWEL ? stressed : 0;
+        ref += emo_emotion_duration(s->db, s->m, v, slot);
+    }
+    double ratio = s->rate > 0.0 ? 1.0 / s->rate : ref > 0.0 ? duration / ref : 1.0;
+    double factor = emo_rate_factor(&s->db->rules, ratio);
+
+    for (int j = 0; j < nparts; j++) {
+        emo_seg g;
+        memset(&g, 0, sizeof g);
+        g.phoneme = index;
+        g.part = j;
+        g.nparts = nparts;
+        g.source = lk.source;
+        emo_strlcpy(g.symbol, symbol, sizeof g.symbol);
+        double share = nparts == 1 ? 1.0 : j == 0 ? lk.split : 1.0 - lk.split;
+        g.start = start;
+        g.dur = duration * share;
+        start += g.dur;
+        g.ratio = ratio;
+        g.rate = factor;
+        if (lk.nvisemes == 0) {
+            g.kind = EMOLIP_KIND_PAUSE;
+            g.viseme = -1;
+            g.ratio = 1.0;
+            g.rate = 1.0;
+            pause_targets(&s->db->rules, &g);
+        } else {
+            g.viseme = lk.viseme[j];
+            g.kind = s->db->vis[g.viseme].kind;
+            g.stressed = g.kind == EMOLIP_KIND_VOWEL ? stressed : 0;
+            if (g.kind == EMOLIP_KIND_VOWEL)
+                emo_vowel_targets(s->db, s->m, &g);
+            /* consonants get their targets from their stretch */
+        }
+        if (add_segment(s, &g))
+            return fail(s, EMOLIP_ERR_NOMEM, "out of memory");
+    }
+    if (advance(s))
+        return fail(s, EMOLIP_ERR_NOMEM, "out of memory");
+    return EMOLIP_OK;
+}
+
+int emolip_session_push(emolip_session *s, const char *symbol, double duration,
+                        int32_t stress)
+{
+    if (!s)
+        return EMOLIP_ERR_ARG;
+    return push_one(s, symbol, duration, stress);
+}
+
+int emolip_session_push_n(emolip_session *s, const emolip_phoneme *ph, size_t n,
+                          size_t *accepted)
+{
+    if (accepted)
+        *accepted = 0;
+    if (!s || (!ph && n > 0))
+        return EMOLIP_ERR_ARG;
+    for (size_t i = 0; i < n; i++) {
+        int rc = push_one(s, ph[i].symbol, ph[i].duration, ph[i].stress);
+        if (rc < 0)
+            return rc;
+        if (accepted)
+            *accepted = i + 1;
+    }
+    return EMOLIP_OK;
+}
+
+int emolip_session_finish(emolip_session *s)
+{
+    if (!s)
+        return EMOLIP_ERR_ARG;
+    if (s->finished)
+        return EMOLIP_OK;
+    /* the last stretch has no vowel after it */
+    stretch(s, seg_end(s), NULL);
+    if (finalise_upto(s, seg_end(s)))
+        return fail(s, EMOLIP_ERR_NOMEM, "out of memory");
+    s->anchor = seg_end(s) - 1;
+    s->scanned = seg_end(s);
+    /* the utterance ends at rest */
+    for (int p = 0; p < EMO_NL; p++) {
+        track *t = &s->tr[p];
+        if (s->clock > 0.0 && track_add(t, s->clock, 0.0, 1))
+            return fail(s, EMOLIP_ERR_NOMEM, "out of memory");
+    }
+    s->finished = 1;
+    s->started = 1;
+    post_tracks(s);
+    if (queue_infos(s))
+        return fail(s, EMOLIP_ERR_NOMEM, "out of memory");
+    s->total_frames = (int64_t)ceil(s->clock * s->fps - 1e-9) + 1;
+    return EMOLIP_OK;
+}
+
+/* ---- pull ------------------------------------------------------------------ */
+
+/* Drops what no frame or info can need any more. */
+static void compact(emolip_session *s)
+{
+    for (int p = 0; p < EMO_NL; p++) {
+        track *t = &s->tr[p];
+        int64_t keep = t->cursor - 1; /* the tangent at k needs k - 1 */
+        if (keep > t->posted - 2)
+            keep = t->posted - 2;
+        /* infos read points of segments not yet queued */
+        if (s->info_seg < s->resolved) {
+            emo_seg *g = seg_at(s, s->info_seg);
+            if (g->pt0[p] < keep)
+                keep = g->pt0[p];
+        }
+        int64_t drop = keep - t->base;
+        if (drop >= COMPACT_MIN && (size_t)drop * 2 >= t->n) {
+            memmove(t->pt, t->pt + drop, (t->n - (size_t)drop) * sizeof *t->pt);
+            t->n -= (size_t)drop;
+            t->base += drop;
+        }
+    }
+    int64_t keep = s->frame_seg;
+    if (keep > s->info_seg)
+        keep = s->info_seg;
+    if (keep > s->anchor)
+        keep = s->anchor; /* the next stretch reads its first vowel */
+    int64_t drop = keep - s->seg_base;
+    if (drop >= COMPACT_MIN && (size_t)drop * 2 >= s->nseg) {
+        memmove(s->seg, s->seg + drop, (s->nseg - (size_t)drop) * sizeof *s->seg);
+        s->nseg -= (size_t)drop;
+        s->seg_base += drop;
+    }
+}
+
+/* The interval of track t holding time x: the last k with t_k <= x, moving
+ * the cursor forward. Returns 0 if the points needed to evaluate it are not
+ * final yet. */
+static int locate(const emolip_session *s, track *t, double x, int64_t *k)
+{
+    int64_t i = t->cursor;
+    while (i + 1 < t->posted && pt_at(t, i + 1)->t <= x)
+        i++;
+    *k = i;
+    if (s->finished)
+        return 1;
+    /* needs points k + 1 and k + 2 (the tangent at k + 1) */
+    return i + 2 < t->posted;
+}
+
+static double tangent(const track *t, int64_t k, int64_t n)
+{
+    if (k <= 0 || k + 1 >= n)
+        return 0.0; /* the two ends are at rest */
+    const track_pt *a = pt_at(t, k - 1), *b = pt_at(t, k), *c = pt_at(t, k + 1);
+    return emo_curve_tangent(a->t, a->q, b->t, b->q, c->t, c->q);
+}
+
+static double evaluate(const track *t, int64_t k, double x)
+{
+    int64_t n = track_end(t);
+    const track_pt *a = pt_at(t, k);
+    if (k + 1 >= n)
+        return a->q;
+    const track_pt *b = pt_at(t, k + 1);
+    return emo_curve_eval(a->t, a->q, tangent(t, k, n), b->t, b->q,
+                          tangent(t, k + 1, n), x);
+}
+
+/* The phoneme sounding at time x, and its duration ratio. */
+static int64_t phoneme_at(emolip_session *s, double x, double *ratio)
+{
+    *ratio = 1.0;
+    int64_t end = seg_end(s);
+    while (s->frame_seg + 1 < end) {
+        emo_seg *g = seg_at(s, s->frame_seg);
+        if (x < g->start + g->dur)
+            break;
+        s->frame_seg++;
+    }
+    if (s->frame_seg >= end)
+        return -1;
+    emo_seg *g = seg_at(s, s->frame_seg);
+    if (x < g->start || x >= g->start + g->dur)
+        return -1;
+    *ratio = g->ratio;
+    return g->phoneme;
+}
+
+static int next_frame(emolip_session *s, emolip_frame *f)
+{
+    if (s->finished && s->nframes_out >= s->total_frames)
+        return EMOLIP_DONE;
+    double x = (double)s->nframes_out / s->fps;
+    int64_t k[EMO_NL];
+    for (int p = 0; p < EMO_NL; p++)
+        if (!locate(s, &s->tr[p], x, &k[p]))
+            return EMOLIP_AGAIN;
+    memset(f, 0, sizeof *f);
+    f->index = s->nframes_out;
+    f->time = x;
+    double ratio;
+    f->phoneme = phoneme_at(s, x, &ratio);
+    for (int p = 0; p < EMO_NL; p++) {
+        s->tr[p].cursor = k[p];
+        f->lip[p] = evaluate(&s->tr[p], k[p], x);
+    }
+    emo_fap_compute(&s->db->rules, s->fapu, f->lip, ratio, s->tension,
+                    s->correlation, f->fap);
+    memcpy(f->mask, s->mask, sizeof f->mask);
+    s->nframes_out++;
+    return EMOLIP_OK;
+}
+
+int emolip_session_pull(emolip_session *s, emolip_frame *out)
+{
+    if (!s || !out)
+        return EMOLIP_ERR_ARG;
+    int rc = next_frame(s, out);
+    if (rc == EMOLIP_OK && (s->nframes_out & 63) == 0)
+        compact(s);
+    return rc;
+}
+
+int emolip_session_pull_n(emolip_session *s, emolip_frame *out, size_t cap,
+                          size_t *count)
+{
+    if (count)
+        *count = 0;
+    if (!s || !out || !count)
+        return EMOLIP_ERR_ARG;
+    int rc = EMOLIP_OK;
+    size_t n = 0;
+    while (n < cap && (rc = next_frame(s, &out[n])) == EMOLIP_OK)
+        n++;
+    *count = n;
+    if (n > 0)
+        compact(s);
+    if (n == 0 && cap == 0)
+        return s->finished && s->nframes_out >= s->total_frames ? EMOLIP_DONE
+                                                                 : EMOLIP_AGAIN;
+    return n > 0 ? EMOLIP_OK : rc;
+}
+
+int emolip_session_pull_info(emolip_session *s, emolip_phoneme_info *out)
+{
+    if (!s || !out)
+        return EMOLIP_ERR_ARG;
+    if (!s->info)
+        return fail(s, EMOLIP_ERR_STATE,
+                    "phoneme info is off: set EMOLIP_PARAM_INFO to 1 before pushing");
+    if (s->infohead < s->ninfo) {
+        *out = s->infoq[s->infohead++];
+        if (s->infohead == s->ninfo)
+            s->infohead = s->ninfo = 0;
+        return EMOLIP_OK;
+    }
+    return s->finished ? EMOLIP_DONE : EMOLIP_AGAIN;
+}
+
+int64_t emolip_session_counter(const emolip_session *s, int which)
+{
+    if (!s)
+        return -1;
+    switch (which) {
+    case EMOLIP_COUNT_PHONEMES: return s->nphonemes;
+    case EMOLIP_COUNT_FRAMES: return s->nframes_out;
+    case EMOLIP_COUNT_NEAREST: return s->nnearest;
+    case EMOLIP_COUNT_UNKNOWN: return s->nunknown;
+    case EMOLIP_COUNT_PENDING: {
+        /* phonemes pushed whose targets are not final yet */
+        if (s->resolved >= seg_end(s))
+            return 0;
+        return s->nphonemes - seg_at(s, s->resolved)->phoneme;
+    }
+    case EMOLIP_COUNT_TOTAL_FRAMES: return s->total_frames;
+    default: return -1;
+    }
+}
+
+const char *emolip_session_last_error(const emolip_session *s)
+{
+    return s ? s->error : "no session";
+}
+
+const char *emolip_session_last_warning(const emolip_session *s)
+{
+    return s ? s->warning : "";
+}

@@ -1,0 +1,942 @@
+/* readers.c: phoneme input formats. Each reader turns a text into a list of
+ * phonemes with durations (cli_utt) and rejects anything malformed with
+ * "emolip: FILE:LINE: message".
+ *
+ *   segs      Festival utt.save.segs: header lines up to a '#' line, then
+ *             "END COLOR PHONE", END the end time in seconds
+ *   lab       HTK / MOCHA labels "START END PHONE [...]", in seconds, or in
+ *             HTK's 100 ns units (detected: all times whole numbers and the
+ *             last end at least 10000)
+ *   pho       MBROLA "PHONE DURATION_MS [POS PITCH]...", ';' comments
+ *   textgrid  Praat TextGrid, long or short text form (UTF-8 or UTF-16)
+ *   tsv       "PHONE<TAB>DURATION_MS", '#' comments, optional header line
+ *
+ * Where labels leave a gap (lab, TextGrid) or mark silence with an empty
+ * label, the reader adds a phoneme with the empty symbol: the engine gives
+ * it the language table's pause symbol. */
+#define _POSIX_C_SOURCE 200809L
+#include "cli.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_LINE 4096
+#define MAX_TOKENS 64
+
+/* ---- formats ---- */
+
+static const struct {
+    int format;
+    const char *name;
+    const char *extensions; /* space-separated, with the dot */
+} formats[] = {
+    {CLI_IN_SEGS, "segs", ".segs .festival .seg"},
+    {CLI_IN_LAB, "lab", ".lab .htk .mocha"},
+    {CLI_IN_PHO, "pho", ".pho"},
+    {CLI_IN_TEXTGRID, "textgrid", ".textgrid"},
+    {CLI_IN_TSV, "tsv", ".tsv"},
+};
+#define NFORMATS (sizeof formats / sizeof formats[0])
+
+int cli_in_format_parse(const char *name)
+{
+    for (size_t i = 0; i < NFORMATS; i++)
+        if (cli_strcasecmp(name, formats[i].name) == 0)
+            return formats[i].format;
+    if (cli_strcasecmp(name, "festival") == 0)
+        return CLI_IN_SEGS;
+    if (cli_strcasecmp(name, "htk") == 0 || cli_strcasecmp(name, "mocha") == 0)
+        return CLI_IN_LAB;
+    if (cli_strcasecmp(name, "mbrola") == 0)
+        return CLI_IN_PHO;
+    if (cli_strcasecmp(name, "praat") == 0)
+        return CLI_IN_TEXTGRID;
+    return -1;
+}
+
+int cli_in_format_from_path(const char *path)
+{
+    const char *dot = strrchr(cli_basename(path), '.');
+    if (!dot)
+        return CLI_IN_AUTO;
+    size_t n = strlen(dot);
+    for (size_t i = 0; i < NFORMATS; i++) {
+        const char *e = formats[i].extensions;
+        while (*e) {
+            size_t m = strcspn(e, " ");
+            char ext[32];
+            if (m < sizeof ext) {
+                memcpy(ext, e, m);
+                ext[m] = '\0';
+                if (m == n && cli_strcasecmp(dot, ext) == 0)
+                    return formats[i].format;
+            }
+            e += m;
+            while (*e == ' ')
+                e++;
+        }
+    }
+    return CLI_IN_AUTO;
+}
+
+const char *cli_in_format_name(int format)
+{
+    for (size_t i = 0; i < NFORMATS; i++)
+        if (formats[i].format == format)
+            return formats[i].name;
+    return "auto";
+}
+
+/* ---- the utterance ---- */
+
+void cli_utt_free(cli_utt *u)
+{
+    free(u->phone);
+    u->phone = NULL;
+    u->n = u->cap = 0;
+}
+
+double cli_utt_seconds(const cli_utt *u)
+{
+    int64_t t = 0;
+    for (size_t i = 0; i < u->n; i++)
+        t += u->phone[i].ticks;
+    return (double)t / (double)CLI_TICKS_PER_SECOND;
+}
+
+/* ---- what every reader shares ---- */
+
+typedef struct reader {
+    const char *source; /* name in messages */
+    const char *p, *end;
+    int line;           /* number of the line last read */
+    cli_utt *out;
+} reader;
+
+static int rd_error(const reader *r, int line, const char *fmt, ...)
+    CLI_PRINTF(3, 4);
+
+static int rd_error(const reader *r, int line, const char *fmt, ...)
+{
+    char msg[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    return cli_error(CLI_EXIT_USAGE, "%s:%d: %s", r->source, line, msg);
+}
+
+/* A symbol is one token of printable bytes that fits the engine's limit. */
+static int add_phone(reader *r, const char *symbol, int64_t ticks, int line)
+{
+    size_t n = strlen(symbol);
+    if (n >= EMOLIP_MAX_SYMBOL)
+        return rd_error(r, line, "phoneme '%.40s...' is longer than %d bytes",
+                        symbol, EMOLIP_MAX_SYMBOL - 1);
+    for (size_t i = 0; i < n; i++)
+        if ((unsigned char)symbol[i] < 0x20 || symbol[i] == 0x7f)
+            return rd_error(r, line, "control character in phoneme '%s'",
+                            symbol);
+    if (ticks < 0)
+        return rd_error(r, line, "negative duration for '%s'", symbol);
+    cli_utt *u = r->out;
+    if (u->n == u->cap) {
+        u->cap = u->cap ? u->cap * 2 : 64;
+        u->phone = cli_xrealloc(u->phone, u->cap * sizeof *u->phone);
+    }
+    cli_phone *ph = &u->phone[u->n++];
+    memcpy(ph->symbol, symbol, n + 1);
+    ph->ticks = ticks;
+    ph->line = line;
+    return CLI_EXIT_OK;
+}
+
+/* Seconds (or milliseconds) to ticks; -1 for a value no utterance has. */
+static int64_t to_ticks(double value, double ticks_per_unit)
+{
+    double t = value * ticks_per_unit;
+    if (!isfinite(t) || t < 0 || t > 1e17)
+        return -1;
+    return (int64_t)llround(t);
+}
+
+/* Returns 1 with the next line in [*s, *s + *n), 0 at the end, or a
+ * negative value after printing an error. Handles LF, CRLF and CR. */
+static int next_line(reader *r, const char **s, size_t *n)
+{
+    if (r->p >= r->end)
+        return 0;
+    const char *start = r->p, *q = r->p;
+    while (q < r->end && *q != '\n' && *q != '\r')
+        q++;
+    r->line++;
+    *s = start;
+    *n = (size_t)(q - start);
+    if (q < r->end && *q == '\r' && q + 1 < r->end && q[1] == '\n')
+        q++;
+    r->p = q < r->end ? q + 1 : q;
+    if (memchr(start, '\0', *n)) {
+        rd_error(r, r->line, "NUL byte in the text (is this a binary file?)");
+        return -1;
+    }
+    return 1;
+}
+
+typedef struct tokens {
+    char buf[MAX_LINE + 1];
+    char *tok[MAX_TOKENS];
+    int n;
+} tokens;
+
+/* Splits a line on blanks; a comment character (0 for none) ends it. */
+static int split(reader *r, const char *s, size_t n, char comment, tokens *t)
+{
+    if (n > MAX_LINE)
+        return rd_error(r, r->line, "line longer than %d bytes", MAX_LINE);
+    memcpy(t->buf, s, n);
+    t->buf[n] = '\0';
+    if (comment) {
+        char *c = strchr(t->buf, comment);
+        if (c)
+            *c = '\0';
+    }
+    t->n = 0;
+    char *p = t->buf;
+    for (;;) {
+        while (*p == ' ' || *p == '\t' || *p == '\f' || *p == '\v')
+            p++;
+        if (!*p)
+            break;
+        if (t->n == MAX_TOKENS)
+            return rd_error(r, r->line, "more than %d fields", MAX_TOKENS);
+        t->tok[t->n++] = p;
+        while (*p && *p != ' ' && *p != '\t' && *p != '\f' && *p != '\v')
+            p++;
+        if (*p)
+            *p++ = '\0';
+    }
+    return CLI_EXIT_OK;
+}
+
+/* Reads the next line and splits it; 1 with tokens, 0 at the end, -1
+ * after an error. Blank lines are skipped. */
+static int next_tokens(reader *r, char comment, tokens *t)
+{
+    const char *s;
+    size_t n;
+    for (;;) {
+        int rc = next_line(r, &s, &n);
+        if (rc <= 0)
+            return rc;
+        if (split(r, s, n, comment, t) != CLI_EXIT_OK)
+            return -1;
+        if (t->n > 0)
+            return 1;
+    }
+}
+
+static int is_number(const char *s)
+{
+    double v;
+    return cli_parse_number(s, &v) == 0;
+}
+
+static int is_whole(const char *s)
+{
+    long long v;
+    return cli_parse_integer(s, &v) == 0;
+}
+
+/* ---- Festival segments ---- */
+
+static int segs_data_line(const tokens *t)
+{
+    return t->n == 3 && is_number(t->tok[0]) && is_whole(t->tok[1]);
+}
+
+static int read_segs(reader *r)
+{
+    tokens t;
+    int rc, in_header = 1, first = 1, header_line = 0;
+    int64_t prev = 0;
+    while ((rc = next_tokens(r, 0, &t)) > 0) {
+        if (in_header) {
+            if (t.n == 1 && strcmp(t.tok[0], "#") == 0) {
+                in_header = 0;
+                continue;
+            }
+            /* No header at all: the file starts with its first segment. */
+            if (!(first && segs_data_line(&t))) {
+                if (!header_line)
+                    header_line = r->line;
+                first = 0;
+                continue;
+            }
+            in_header = 0;
+        }
+        first = 0;
+        if (t.n != 3)
+            return rd_error(r, r->line,
+                            "expected END_TIME COLOR PHONE, found %d fields",
+                            t.n);
+        double end;
+        if (cli_parse_number(t.tok[0], &end) != 0)
+            return rd_error(r, r->line, "end time '%s' is not a number",
+                            t.tok[0]);
+        if (!is_whole(t.tok[1]))
+            return rd_error(r, r->line, "colour field '%s' is not a whole number",
+                            t.tok[1]);
+        int64_t tick = to_ticks(end, (double)CLI_TICKS_PER_SECOND);
+        if (tick < 0)
+            return rd_error(r, r->line, "end time '%s' is out of range",
+                            t.tok[0]);
+        if (tick < prev)
+            return rd_error(r, r->line,
+                            "end time %s is before the previous end time",
+                            t.tok[0]);
+        if (add_phone(r, t.tok[2], tick - prev, r->line) != CLI_EXIT_OK)
+            return CLI_EXIT_USAGE;
+        prev = tick;
+    }
+    if (rc < 0)
+        return CLI_EXIT_USAGE;
+    if (in_header && header_line)
+        return rd_error(r, header_line,
+                        "no '#' line ends the header of these segments");
+    return CLI_EXIT_OK;
+}
+
+/* ---- HTK / MOCHA labels ---- */
+
+typedef struct label {
+    double start, end;
+    char symbol[EMOLIP_MAX_SYMBOL];
+    int line;
+} label;
+
+/* Whole-number times throughout and a last end of at least this many are
+ * HTK's 100 ns units: 10000 units is 1 ms, while 10000 s is hours. */
+#define HTK_MIN_END 10000.0
+
+static int read_lab(reader *r)
+{
+    tokens t;
+    label *labs = NULL;
+    size_t n = 0, cap = 0;
+    int all_whole = 1, rc, status = CLI_EXIT_OK;
+    double last_end = 0;
+    while ((rc = next_tokens(r, 0, &t)) > 0) {
+        if (t.tok[0][0] == '#') {
+            status = rd_error(r, r->line, "master label files (#!MLF!#) are "
+                                          "not supported: give one .lab file "
+                                          "per utterance");
+            break;
+        }
+        if (t.n < 3 || !is_number(t.tok[0]) || !is_number(t.tok[1])) {
+            status = rd_error(r, r->line, "expected START END PHONE");
+            break;
+        }
+        if (strlen(t.tok[2]) >= EMOLIP_MAX_SYMBOL) {
+            status = rd_error(r, r->line, "phoneme '%.40s...' is longer than "
+                              "%d bytes", t.tok[2], EMOLIP_MAX_SYMBOL - 1);
+            break;
+        }
+        if (n == cap) {
+            cap = cap ? cap * 2 : 64;
+            labs = cli_xrealloc(labs, cap * sizeof *labs);
+        }
+        label *l = &labs[n++];
+        cli_parse_number(t.tok[0], &l->start);
+        cli_parse_number(t.tok[1], &l->end);
+        strcpy(l->symbol, t.tok[2]);
+        l->line = r->line;
+        all_whole = all_whole && is_whole(t.tok[0]) && is_whole(t.tok[1]);
+        last_end = l->end;
+    }
+    if (rc < 0)
+        status = CLI_EXIT_USAGE;
+    double unit = all_whole && last_end >= HTK_MIN_END
+                      ? 1.0
+                      : (double)CLI_TICKS_PER_SECOND;
+    int64_t prev = 0;
+    for (size_t i = 0; i < n && status == CLI_EXIT_OK; i++) {
+        const label *l = &labs[i];
+        int64_t a = to_ticks(l->start, unit), b = to_ticks(l->end, unit);
+        if (a < 0 || b < 0)
+            status = rd_error(r, l->line, "time out of range");
+        else if (b < a)
+            status = rd_error(r, l->line, "ends before it starts");
+        else if (a < prev)
+            status = rd_error(r, l->line, "starts before the previous label "
+                                          "ends (labels overlap)");
+        else if (a > prev && add_phone(r, "", a - prev, l->line) != CLI_EXIT_OK)
+            status = CLI_EXIT_USAGE;
+        if (status == CLI_EXIT_OK)
+            status = add_phone(r, l->symbol, b - a, l->line);
+        prev = b;
+    }
+    free(labs);
+    return status;
+}
+
+/* ---- MBROLA .pho ---- */
+
+static int read_pho(reader *r)
+{
+    tokens t;
+    int rc;
+    while ((rc = next_tokens(r, ';', &t)) > 0) {
+        /* A '#' alone flushes MBROLA's output: no phoneme. */
+        if (t.n == 1 && strcmp(t.tok[0], "#") == 0)
+            continue;
+        if (t.n < 2)
+            return rd_error(r, r->line, "expected PHONE DURATION_MS "
+                                        "[POSITION PITCH]...");
+        double ms;
+        if (cli_parse_number(t.tok[1], &ms) != 0)
+            return rd_error(r, r->line, "duration '%s' is not a number",
+                            t.tok[1]);
+        if (ms < 0)
+            return rd_error(r, r->line, "negative duration %s ms", t.tok[1]);
+        if ((t.n - 2) % 2 != 0)
+            return rd_error(r, r->line, "pitch points come in pairs "
+                                        "(POSITION PITCH)");
+        for (int i = 2; i < t.n; i += 2) {
+            double pos, hz;
+            if (cli_parse_number(t.tok[i], &pos) != 0 || pos < 0 || pos > 100)
+                return rd_error(r, r->line, "pitch position '%s' is not a "
+                                "percentage (0 to 100)", t.tok[i]);
+            if (cli_parse_number(t.tok[i + 1], &hz) != 0 || hz <= 0)
+                return rd_error(r, r->line, "pitch '%s' is not a positive "
+                                "frequency", t.tok[i + 1]);
+        }
+        int64_t ticks = to_ticks(ms, (double)CLI_TICKS_PER_SECOND / 1000.0);
+        if (ticks < 0)
+            return rd_error(r, r->line, "duration %s ms is out of range",
+                            t.tok[1]);
+        if (add_phone(r, t.tok[0], ticks, r->line) != CLI_EXIT_OK)
+            return CLI_EXIT_USAGE;
+    }
+    return rc < 0 ? CLI_EXIT_USAGE : CLI_EXIT_OK;
+}
+
+/* ---- TSV ---- */
+
+static int tsv_header(const tokens *t)
+{
+    static const char *const names[] = {"phone", "phoneme", "symbol", "label",
+                                         "segment"};
+    if (t->n != 2 || is_number(t->tok[1]))
+        return 0;
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (cli_strcasecmp(t->tok[0], names[i]) == 0)
+            return 1;
+    return 0;
+}
+
+static int read_tsv(reader *r)
+{
+    tokens t;
+    int rc, seen_data = 0;
+    while ((rc = next_tokens(r, 0, &t)) > 0) {
+        /* '#' starts a comment, except for the pause phoneme "#\t300". */
+        if (t.tok[0][0] == '#' && !(t.n == 2 && strcmp(t.tok[0], "#") == 0 &&
+                                    is_number(t.tok[1])))
+            continue;
+        if (!seen_data && tsv_header(&t)) {
+            seen_data = 1;
+            continue;
+        }
+        seen_data = 1;
+        if (t.n != 2)
+            return rd_error(r, r->line, "expected PHONE<TAB>DURATION_MS, "
+                                        "found %d fields", t.n);
+        double ms;
+        if (cli_parse_number(t.tok[1], &ms) != 0)
+            return rd_error(r, r->line, "duration '%s' is not a number",
+                            t.tok[1]);
+        if (ms < 0)
+            return rd_error(r, r->line, "negative duration %s ms", t.tok[1]);
+        int64_t ticks = to_ticks(ms, (double)CLI_TICKS_PER_SECOND / 1000.0);
+        if (ticks < 0)
+            return rd_error(r, r->line, "duration %s ms is out of range",
+                            t.tok[1]);
+        if (add_phone(r, t.tok[0], ticks, r->line) != CLI_EXIT_OK)
+            return CLI_EXIT_USAGE;
+    }
+    return rc < 0 ? CLI_EXIT_USAGE : CLI_EXIT_OK;
+}
+
+/* ---- Praat TextGrid ----
+ *
+ * Both text forms carry the same sequence of numbers, strings and flags;
+ * the long form adds labels ("xmin =", "item [1]:", "intervals: size =")
+ * that Praat itself skips. So does this lexer: it yields numbers, strings
+ * ("" escapes a quote; strings may span lines) and <flags>, and skips
+ * words, '=', ':', '?', bracketed indices and '!' comments. */
+
+enum tg_kind { TG_END, TG_NUMBER, TG_STRING, TG_FLAG };
+
+typedef struct tg_lexer {
+    reader *r;
+    const char *p, *end;
+    int line;
+    int kind;      /* of the token just read */
+    int tok_line;  /* its line */
+    double number;
+    cli_buf text;  /* string or flag text */
+} tg_lexer;
+
+static int tg_word_char(char c)
+{
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+           (c >= '0' && c <= '9') || c == '_' || c == '?';
+}
+
+static int tg_lex_string(tg_lexer *lx)
+{
+    lx->text.len = 0;
+    cli_buf_add(&lx->text, "", 0);
+    lx->p++; /* the opening quote */
+    for (;;) {
+        if (lx->p >= lx->end)
+            return rd_error(lx->r, lx->tok_line, "string never ends");
+        char c = *lx->p++;
+        if (c == '"') {
+            if (lx->p < lx->end && *lx->p == '"') {
+                lx->p++;
+            } else {
+                lx->kind = TG_STRING;
+                return CLI_EXIT_OK;
+            }
+        } else if (c == '\n') {
+            lx->line++;
+        } else if (c == '\0') {
+            return rd_error(lx->r, lx->line, "NUL byte in a string");
+        }
+        if (cli_buf_add(&lx->text, &c, 1) != 0)
+            return cli_error(CLI_EXIT_FAIL, "out of memory");
+    }
+}
+
+static int tg_lex_number(tg_lexer *lx)
+{
+    const char *s = lx->p;
+    while (lx->p < lx->end && *lx->p && strchr("0123456789+-.eE", *lx->p))
+        lx->p++;
+    char num[64];
+    size_t n = (size_t)(lx->p - s);
+    if (n >= sizeof num)
+        return rd_error(lx->r, lx->line, "number too long");
+    memcpy(num, s, n);
+    num[n] = '\0';
+    if (cli_parse_number(num, &lx->number) != 0)
+        return rd_error(lx->r, lx->line, "'%s' is not a number", num);
+    lx->kind = TG_NUMBER;
+    return CLI_EXIT_OK;
+}
+
+/* Reads the next token into the lexer. */
+static int tg_next(tg_lexer *lx)
+{
+    for (;;) {
+        if (lx->p >= lx->end) {
+            lx->kind = TG_END;
+            lx->tok_line = lx->line;
+            return CLI_EXIT_OK;
+        }
+        char c = *lx->p;
+        lx->tok_line = lx->line;
+        if (c == '\n') {
+            lx->line++;
+            lx->p++;
+        } else if (c == ' ' || c == '\t' || c == '\r' || c == '=' || c == ':' ||
+                   c == '\f') {
+            lx->p++;
+        } else if (c == '!') {
+            while (lx->p < lx->end && *lx->p != '\n')
+                lx->p++;
+        } else if (c == '[') {
+            while (lx->p < lx->end && *lx->p != ']' && *lx->p != '\n')
+                lx->p++;
+            if (lx->p >= lx->end || *lx->p != ']')
+                return rd_error(lx->r, lx->line, "'[' without ']'");
+            lx->p++;
+        } else if (c == '"') {
+            return tg_lex_string(lx);
+        } else if (c == '<') {
+            const char *s = lx->p;
+            while (lx->p < lx->end && *lx->p != '>' && *lx->p != '\n')
+                lx->p++;
+            if (lx->p >= lx->end || *lx->p != '>')
+                return rd_error(lx->r, lx->line, "'<' without '>'");
+            lx->p++;
+            lx->text.len = 0;
+            cli_buf_add(&lx->text, s, (size_t)(lx->p - s));
+            lx->kind = TG_FLAG;
+            return CLI_EXIT_OK;
+        } else if ((c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.') {
+            return tg_lex_number(lx);
+        } else if (tg_word_char(c)) {
+            while (lx->p < lx->end && tg_word_char(*lx->p))
+                lx->p++;
+        } else {
+            return rd_error(lx->r, lx->line, "unexpected character '%c'", c);
+        }
+    }
+}
+
+static const char *tg_kind_name(int kind)
+{
+    switch (kind) {
+    case TG_NUMBER: return "a number";
+    case TG_STRING: return "a string";
+    case TG_FLAG: return "a flag";
+    default: return "the end of the file";
+    }
+}
+
+static int tg_expect(tg_lexer *lx, int kind, const char *what)
+{
+    int rc = tg_next(lx);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    if (lx->kind != kind)
+        return rd_error(lx->r, lx->tok_line, "expected %s, found %s", what,
+                        tg_kind_name(lx->kind));
+    return CLI_EXIT_OK;
+}
+
+static int tg_count(tg_lexer *lx, const char *what, long *out)
+{
+    int rc = tg_expect(lx, TG_NUMBER, what);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    if (lx->number < 0 || lx->number != floor(lx->number) || lx->number > 1e8)
+        return rd_error(lx->r, lx->tok_line, "%s must be a whole number", what);
+    *out = (long)lx->number;
+    return CLI_EXIT_OK;
+}
+
+typedef struct tg_interval {
+    double xmin, xmax;
+    size_t text; /* offset in the tier set's text arena */
+    int line;
+} tg_interval;
+
+typedef struct tg_tier {
+    char name[128];
+    int interval;      /* 1 IntervalTier, 0 TextTier */
+    tg_interval *iv;
+    long n;
+} tg_tier;
+
+typedef struct tg_file {
+    tg_tier *tier;
+    long ntiers;
+    cli_buf arena;
+} tg_file;
+
+static void tg_free(tg_file *f)
+{
+    for (long i = 0; i < f->ntiers; i++)
+        free(f->tier[i].iv);
+    free(f->tier);
+    cli_buf_free(&f->arena);
+}
+
+static int tg_read_tier(tg_lexer *lx, tg_file *f, tg_tier *tier)
+{
+    int rc;
+    if ((rc = tg_expect(lx, TG_STRING, "a tier class")) != CLI_EXIT_OK)
+        return rc;
+    if (strcmp(lx->text.data, "IntervalTier") == 0)
+        tier->interval = 1;
+    else if (strcmp(lx->text.data, "TextTier") == 0)
+        tier->interval = 0;
+    else
+        return rd_error(lx->r, lx->tok_line, "unknown tier class '%s'",
+                        lx->text.data);
+    if ((rc = tg_expect(lx, TG_STRING, "the tier name")) != CLI_EXIT_OK)
+        return rc;
+    snprintf(tier->name, sizeof tier->name, "%s", lx->text.data);
+    if ((rc = tg_expect(lx, TG_NUMBER, "the tier's xmin")) != CLI_EXIT_OK ||
+        (rc = tg_expect(lx, TG_NUMBER, "the tier's xmax")) != CLI_EXIT_OK ||
+        (rc = tg_count(lx, "the number of intervals", &tier->n)) != CLI_EXIT_OK)
+        return rc;
+    tier->iv = cli_xrealloc(NULL, (size_t)(tier->n ? tier->n : 1) *
+                                      sizeof *tier->iv);
+    for (long i = 0; i < tier->n; i++) {
+        tg_interval *iv = &tier->iv[i];
+        if ((rc = tg_expect(lx, TG_NUMBER, "a time")) != CLI_EXIT_OK)
+            return rc;
+        iv->xmin = iv->xmax = lx->number;
+        if (tier->interval) {
+            if ((rc = tg_expect(lx, TG_NUMBER, "an interval's xmax")) !=
+                CLI_EXIT_OK)
+                return rc;
+            iv->xmax = lx->number;
+        }
+        if ((rc = tg_expect(lx, TG_STRING, "a label")) != CLI_EXIT_OK)
+            return rc;
+        iv->line = lx->tok_line;
+        iv->text = f->arena.len;
+        if (cli_buf_add(&f->arena, lx->text.data, lx->text.len + 1) != 0)
+            return cli_error(CLI_EXIT_FAIL, "out of memory");
+    }
+    return CLI_EXIT_OK;
+}
+
+static int tg_read(tg_lexer *lx, tg_file *f)
+{
+    int rc;
+    if ((rc = tg_expect(lx, TG_STRING, "File type = \"ooTextFile\"")) !=
+        CLI_EXIT_OK)
+        return rc;
+    if (strncmp(lx->text.data, "ooTextFile", 10) != 0)
+        return rd_error(lx->r, lx->tok_line,
+                        "not a Praat text file (file type '%s')",
+                        lx->text.data);
+    if ((rc = tg_expect(lx, TG_STRING, "Object class = \"TextGrid\"")) !=
+        CLI_EXIT_OK)
+        return rc;
+    if (strcmp(lx->text.data, "TextGrid") != 0)
+        return rd_error(lx->r, lx->tok_line, "not a TextGrid (object class "
+                        "'%s')", lx->text.data);
+    if ((rc = tg_expect(lx, TG_NUMBER, "xmin")) != CLI_EXIT_OK ||
+        (rc = tg_expect(lx, TG_NUMBER, "xmax")) != CLI_EXIT_OK ||
+        (rc = tg_expect(lx, TG_FLAG, "<exists>")) != CLI_EXIT_OK)
+        return rc;
+    if (strcmp(lx->text.data, "<exists>") != 0)
+        return rd_error(lx->r, lx->tok_line, "the TextGrid has no tiers");
+    if ((rc = tg_count(lx, "the number of tiers", &f->ntiers)) != CLI_EXIT_OK)
+        return rc;
+    f->tier = calloc((size_t)(f->ntiers ? f->ntiers : 1), sizeof *f->tier);
+    if (!f->tier)
+        return cli_error(CLI_EXIT_FAIL, "out of memory");
+    for (long i = 0; i < f->ntiers; i++)
+        if ((rc = tg_read_tier(lx, f, &f->tier[i])) != CLI_EXIT_OK)
+            return rc;
+    if ((rc = tg_next(lx)) != CLI_EXIT_OK)
+        return rc;
+    if (lx->kind != TG_END)
+        return rd_error(lx->r, lx->tok_line, "text after the last tier");
+    return CLI_EXIT_OK;
+}
+
+/* The tier named by --tier, else one named like a phone tier, else the last
+ * interval tier. */
+static const tg_tier *tg_pick(reader *r, const tg_file *f, const char *want)
+{
+    static const char *const phone_names[] = {"phones", "phone", "segments",
+                                              "phonemes", "segment"};
+    if (want) {
+        for (long i = 0; i < f->ntiers; i++)
+            if (strcmp(f->tier[i].name, want) == 0) {
+                if (!f->tier[i].interval) {
+                    cli_error(CLI_EXIT_USAGE, "%s: tier '%s' is a point "
+                              "tier, not an interval tier", r->source, want);
+                    return NULL;
+                }
+                return &f->tier[i];
+            }
+        cli_buf names = {0};
+        for (long i = 0; i < f->ntiers; i++)
+            cli_buf_printf(&names, "%s'%s'", i ? ", " : "", f->tier[i].name);
+        cli_error(CLI_EXIT_USAGE, "%s: no tier named '%s' (tiers: %s)",
+                  r->source, want, names.data ? names.data : "none");
+        cli_buf_free(&names);
+        return NULL;
+    }
+    for (size_t k = 0; k < sizeof phone_names / sizeof phone_names[0]; k++)
+        for (long i = 0; i < f->ntiers; i++)
+            if (f->tier[i].interval &&
+                cli_strcasecmp(f->tier[i].name, phone_names[k]) == 0)
+                return &f->tier[i];
+    for (long i = f->ntiers - 1; i >= 0; i--)
+        if (f->tier[i].interval)
+            return &f->tier[i];
+    cli_error(CLI_EXIT_USAGE, "%s: the TextGrid has no interval tier",
+              r->source);
+    return NULL;
+}
+
+/* A label with blanks trimmed; "" for silence. */
+static int tg_label(reader *r, const char *text, int line, char *out)
+{
+    while (*text == ' ' || *text == '\t' || *text == '\n' || *text == '\r')
+        text++;
+    size_t n = strlen(text);
+    while (n > 0 && strchr(" \t\r\n", text[n - 1]))
+        n--;
+    if (n >= EMOLIP_MAX_SYMBOL)
+        return rd_error(r, line, "label '%.40s...' is longer than %d bytes",
+                        text, EMOLIP_MAX_SYMBOL - 1);
+    memcpy(out, text, n);
+    out[n] = '\0';
+    if (strpbrk(out, " \t\r\n"))
+        return rd_error(r, line, "label '%s' is not one phoneme", out);
+    return CLI_EXIT_OK;
+}
+
+static int tg_to_phones(reader *r, const tg_file *f, const tg_tier *tier)
+{
+    int64_t prev = 0;
+    for (long i = 0; i < tier->n; i++) {
+        const tg_interval *iv = &tier->iv[i];
+        int64_t a = to_ticks(iv->xmin, (double)CLI_TICKS_PER_SECOND);
+        int64_t b = to_ticks(iv->xmax, (double)CLI_TICKS_PER_SECOND);
+        if (a < 0 || b < 0)
+            return rd_error(r, iv->line, "interval time out of range");
+        if (b < a)
+            return rd_error(r, iv->line, "interval ends before it starts");
+        if (a < prev)
+            return rd_error(r, iv->line, "interval overlaps the one before");
+        char sym[EMOLIP_MAX_SYMBOL];
+        if (tg_label(r, f->arena.data + iv->text, iv->line, sym) != CLI_EXIT_OK)
+            return CLI_EXIT_USAGE;
+        if (a > prev && add_phone(r, "", a - prev, iv->line) != CLI_EXIT_OK)
+            return CLI_EXIT_USAGE;
+        if (add_phone(r, sym, b - a, iv->line) != CLI_EXIT_OK)
+            return CLI_EXIT_USAGE;
+        prev = b;
+    }
+    return CLI_EXIT_OK;
+}
+
+static int read_textgrid(reader *r, const char *tier_name)
+{
+    tg_lexer lx = {r, r->p, r->end, 1, TG_END, 1, 0, {0}};
+    tg_file f = {0};
+    int rc = tg_read(&lx, &f);
+    if (rc == CLI_EXIT_OK) {
+        const tg_tier *tier = tg_pick(r, &f, tier_name);
+        rc = tier ? tg_to_phones(r, &f, tier) : CLI_EXIT_USAGE;
+    }
+    cli_buf_free(&lx.text);
+    tg_free(&f);
+    return rc;
+}
+
+/* ---- encodings ---- */
+
+static void put_utf8(cli_buf *b, unsigned long c)
+{
+    char s[4];
+    size_t n;
+    if (c < 0x80) {
+        s[0] = (char)c;
+        n = 1;
+    } else if (c < 0x800) {
+        s[0] = (char)(0xC0 | (c >> 6));
+        s[1] = (char)(0x80 | (c & 0x3F));
+        n = 2;
+    } else if (c < 0x10000) {
+        s[0] = (char)(0xE0 | (c >> 12));
+        s[1] = (char)(0x80 | ((c >> 6) & 0x3F));
+        s[2] = (char)(0x80 | (c & 0x3F));
+        n = 3;
+    } else {
+        s[0] = (char)(0xF0 | (c >> 18));
+        s[1] = (char)(0x80 | ((c >> 12) & 0x3F));
+        s[2] = (char)(0x80 | ((c >> 6) & 0x3F));
+        s[3] = (char)(0x80 | (c & 0x3F));
+        n = 4;
+    }
+    if (cli_buf_add(b, s, n) != 0) {
+        cli_error(CLI_EXIT_FAIL, "out of memory");
+        exit(CLI_EXIT_FAIL);
+    }
+}
+
+/* Praat writes UTF-16 with a byte-order mark when a label needs it. */
+static void utf16_to_utf8(const unsigned char *p, size_t n, int big,
+                          cli_buf *out)
+{
+    for (size_t i = 0; i + 1 < n; i += 2) {
+        unsigned long c = big ? (unsigned long)(p[i] << 8 | p[i + 1])
+                              : (unsigned long)(p[i] | p[i + 1] << 8);
+        if (c >= 0xD800 && c < 0xDC00 && i + 3 < n) {
+            unsigned long d = big ? (unsigned long)(p[i + 2] << 8 | p[i + 3])
+                                  : (unsigned long)(p[i + 2] | p[i + 3] << 8);
+            if (d >= 0xDC00 && d < 0xE000) {
+                c = 0x10000 + ((c - 0xD800) << 10) + (d - 0xDC00);
+                i += 2;
+            }
+        }
+        put_utf8(out, c);
+    }
+}
+
+/* ---- entry points ---- */
+
+static int sniff(const char *text, size_t len)
+{
+    size_t head = len < 512 ? len : 512;
+    for (size_t i = 0; i + 10 <= head; i++)
+        if (memcmp(text + i, "ooTextFile", 10) == 0)
+            return CLI_IN_TEXTGRID;
+    /* Festival's header ends with a line holding '#' alone. */
+    size_t i = 0;
+    while (i < len && strchr(" \t\r\n", text[i]) && text[i])
+        i++;
+    if (i < len && text[i] == '#' &&
+        (i + 1 == len || text[i + 1] == '\n' || text[i + 1] == '\r'))
+        return CLI_IN_SEGS;
+    return CLI_IN_AUTO;
+}
+
+int cli_parse_phonemes(cli_utt *out, const char *source, const char *text,
+                       size_t len, int format, const char *tier)
+{
+    cli_buf converted = {0};
+    const unsigned char *u = (const unsigned char *)text;
+    if (len >= 2 && ((u[0] == 0xFF && u[1] == 0xFE) ||
+                     (u[0] == 0xFE && u[1] == 0xFF))) {
+        utf16_to_utf8(u + 2, len - 2, u[0] == 0xFE, &converted);
+        cli_buf_add(&converted, "", 0);
+        text = converted.data;
+        len = converted.len;
+    } else if (len >= 3 && u[0] == 0xEF && u[1] == 0xBB && u[2] == 0xBF) {
+        text += 3;
+        len -= 3;
+    }
+    if (format == CLI_IN_AUTO)
+        format = sniff(text, len);
+    reader r = {source, text, text + len, 0, out};
+    snprintf(out->source, sizeof out->source, "%s", source);
+    int rc;
+    switch (format) {
+    case CLI_IN_SEGS: rc = read_segs(&r); break;
+    case CLI_IN_LAB: rc = read_lab(&r); break;
+    case CLI_IN_PHO: rc = read_pho(&r); break;
+    case CLI_IN_TEXTGRID: rc = read_textgrid(&r, tier); break;
+    case CLI_IN_TSV: rc = read_tsv(&r); break;
+    default:
+        rc = cli_error(CLI_EXIT_USAGE, "%s: cannot tell the input format; "
+                       "name it with --in-format segs|lab|pho|textgrid|tsv",
+                       source);
+        break;
+    }
+    if (rc == CLI_EXIT_OK && out->n == 0)
+        rc = cli_error(CLI_EXIT_USAGE, "%s: no phonemes", source);
+    cli_buf_free(&converted);
+    return rc;
+}
+
+int cli_load_phonemes(cli_utt *out, const char *path, int format,
+                      const char *tier)
+{
+    if (format == CLI_IN_AUTO && strcmp(path, "-") != 0)
+        format = cli_in_format_from_path(path);
+    cli_buf text = {0};
+    int rc = cli_read_all(path, &text);
+    if (rc == CLI_EXIT_OK)
+        rc = cli_parse_phonemes(out, cli_display_name(path),
+                                text.data ? text.data : "", text.len, format,
+                                tier);
+    cli_buf_free(&text);
+    return rc;
+}

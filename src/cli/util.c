@@ -1,0 +1,306 @@
+/* util.c: diagnostics, the progress line, growable buffers, numbers and
+ * files: the small tools every command uses. */
+#define _POSIX_C_SOURCE 200809L
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+/* ---- diagnostics ---- */
+
+/* The program's only mutable global: how standard error is being used. */
+static struct {
+    int quiet;
+    int progress_shown;   /* a progress line is on the terminal */
+    int progress_checked; /* isatty has been asked */
+    int progress_tty;
+    double started;       /* monotonic seconds when progress began */
+    double last;          /* last update */
+} diag;
+
+static double now_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static void clear_progress(void)
+{
+    if (diag.progress_shown) {
+        fputs("\r\033[K", stderr);
+        diag.progress_shown = 0;
+    }
+}
+
+int cli_error(int status, const char *fmt, ...)
+{
+    clear_progress();
+    va_list ap;
+    va_start(ap, fmt);
+    fputs("emolip: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+    return status;
+}
+
+void cli_warning(const char *fmt, ...)
+{
+    if (diag.quiet)
+        return;
+    clear_progress();
+    va_list ap;
+    va_start(ap, fmt);
+    fputs("emolip: warning: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+}
+
+void cli_set_quiet(int quiet) { diag.quiet = quiet; }
+
+void cli_progress(size_t utterances, double seconds)
+{
+    if (diag.quiet)
+        return;
+    if (!diag.progress_checked) {
+        diag.progress_checked = 1;
+        diag.progress_tty = isatty(STDERR_FILENO);
+        diag.started = now_seconds();
+    }
+    if (!diag.progress_tty || utterances < 2)
+        return;
+    double t = now_seconds();
+    /* Only a run that lasts is worth a progress line. */
+    if (t - diag.started < 0.5 || t - diag.last < 0.1)
+        return;
+    diag.last = t;
+    char num[CLI_NUMBER_MAX];
+    fprintf(stderr, "\r\033[Kemolip: %zu utterances, %s s of speech",
+            utterances, cli_fixed(num, seconds, 1));
+    diag.progress_shown = 1;
+}
+
+void cli_progress_end(void) { clear_progress(); }
+
+/* ---- memory and buffers ---- */
+
+void *cli_xrealloc(void *p, size_t size)
+{
+    void *q = realloc(p, size ? size : 1);
+    if (!q) {
+        cli_error(CLI_EXIT_FAIL, "out of memory");
+        exit(CLI_EXIT_FAIL);
+    }
+    return q;
+}
+
+static int buf_reserve(cli_buf *b, size_t extra)
+{
+    if (extra > SIZE_MAX / 2 - b->len)
+        return -1;
+    size_t need = b->len + extra + 1;
+    if (need <= b->cap)
+        return 0;
+    size_t cap = b->cap ? b->cap : 256;
+    while (cap < need)
+        cap *= 2;
+    char *p = realloc(b->data, cap);
+    if (!p)
+        return -1;
+    b->data = p;
+    b->cap = cap;
+    return 0;
+}
+
+int cli_buf_add(cli_buf *b, const void *p, size_t n)
+{
+    if (buf_reserve(b, n) != 0)
+        return -1;
+    if (n)
+        memcpy(b->data + b->len, p, n);
+    b->len += n;
+    b->data[b->len] = '\0';
+    return 0;
+}
+
+int cli_buf_puts(cli_buf *b, const char *s) { return cli_buf_add(b, s, strlen(s)); }
+
+int cli_buf_printf(cli_buf *b, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(NULL, 0, fmt, ap);
+    va_end(ap);
+    if (n < 0 || buf_reserve(b, (size_t)n) != 0)
+        return -1;
+    va_start(ap, fmt);
+    vsnprintf(b->data + b->len, (size_t)n + 1, fmt, ap);
+    va_end(ap);
+    b->len += (size_t)n;
+    return 0;
+}
+
+void cli_buf_free(cli_buf *b)
+{
+    free(b->data);
+    b->data = NULL;
+    b->len = b->cap = 0;
+}
+
+/* ---- files ---- */
+
+const char *cli_display_name(const char *path)
+{
+    return strcmp(path, "-") == 0 ? "<stdin>" : path;
+}
+
+/* Inputs larger than this are refused: no phoneme list comes close. */
+#define MAX_INPUT_BYTES (256u * 1024u * 1024u)
+
+int cli_read_all(const char *path, cli_buf *out)
+{
+    int is_stdin = strcmp(path, "-") == 0;
+    FILE *f = is_stdin ? stdin : fopen(path, "rb");
+    if (!f)
+        return cli_error(CLI_EXIT_USAGE, "%s: %s", path, strerror(errno));
+    char chunk[65536];
+    size_t n;
+    int status = CLI_EXIT_OK;
+    while ((n = fread(chunk, 1, sizeof chunk, f)) > 0) {
+        if (out->len + n > MAX_INPUT_BYTES) {
+            status = cli_error(CLI_EXIT_USAGE, "%s: larger than %u MiB",
+                               cli_display_name(path), MAX_INPUT_BYTES >> 20);
+            break;
+        }
+        if (cli_buf_add(out, chunk, n) != 0) {
+            status = cli_error(CLI_EXIT_FAIL, "%s: out of memory",
+                               cli_display_name(path));
+            break;
+        }
+    }
+    if (status == CLI_EXIT_OK && ferror(f))
+        status = cli_error(CLI_EXIT_FAIL, "%s: read error: %s",
+                           cli_display_name(path), strerror(errno));
+    if (status == CLI_EXIT_OK && cli_buf_add(out, "", 0) != 0)
+        status = cli_error(CLI_EXIT_FAIL, "out of memory");
+    if (!is_stdin)
+        fclose(f);
+    return status;
+}
+
+int cli_is_file(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+int cli_is_dir(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+const char *cli_basename(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    return slash ? slash + 1 : path;
+}
+
+static int lower(int c) { return c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c; }
+
+int cli_strcasecmp(const char *a, const char *b)
+{
+    for (;; a++, b++) {
+        int d = lower((unsigned char)*a) - lower((unsigned char)*b);
+        if (d != 0 || !*a)
+            return d;
+    }
+}
+
+int cli_has_suffix(const char *s, const char *suffix)
+{
+    size_t n = strlen(s), m = strlen(suffix);
+    return n >= m && cli_strcasecmp(s + n - m, suffix) == 0;
+}
+
+/* ---- numbers ---- */
+
+const char *cli_fixed(char *buf, double x, int decimals)
+{
+    static const double scale[10] = {1e0, 1e1, 1e2, 1e3, 1e4,
+                                     1e5, 1e6, 1e7, 1e8, 1e9};
+    if (decimals < 0)
+        decimals = 0;
+    if (decimals > 9)
+        decimals = 9;
+    if (!isfinite(x) || fabs(x) * scale[decimals] >= 9e18) {
+        strcpy(buf, isfinite(x) ? (x < 0 ? "-1e999" : "1e999") : "nan");
+        return buf;
+    }
+    double r = round(x * scale[decimals]);
+    char *p = buf;
+    if (r < 0) {
+        *p++ = '-';
+        r = -r;
+    }
+    unsigned long long v = (unsigned long long)r;
+    unsigned long long unit = (unsigned long long)scale[decimals];
+    char digits[32];
+    int n = 0;
+    unsigned long long ip = v / unit;
+    do {
+        digits[n++] = (char)('0' + (int)(ip % 10));
+        ip /= 10;
+    } while (ip);
+    while (n)
+        *p++ = digits[--n];
+    if (decimals > 0) {
+        *p++ = '.';
+        unsigned long long fp = v % unit;
+        for (int i = decimals - 1; i >= 0; i--) {
+            p[i] = (char)('0' + (int)(fp % 10));
+            fp /= 10;
+        }
+        p += decimals;
+    }
+    *p = '\0';
+    return buf;
+}
+
+int cli_parse_number(const char *s, double *out)
+{
+    if (!s || !*s)
+        return -1;
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (*end != '\0' || errno == ERANGE || !isfinite(v))
+        return -1;
+    /* strtod also takes "nan", "inf" and hex; only decimals are numbers. */
+    for (const char *p = s; *p; p++)
+        if (!strchr("0123456789+-.eE", *p))
+            return -1;
+    *out = v;
+    return 0;
+}
+
+int cli_parse_integer(const char *s, long long *out)
+{
+    if (!s || !*s)
+        return -1;
+    char *end;
+    errno = 0;
+    long long v = strtoll(s, &end, 10);
+    if (*end != '\0' || errno == ERANGE)
+        return -1;
+    *out = v;
+    return 0;
+}
