@@ -262,8 +262,10 @@ EMOLIP_API const char *emolip_lang_symbol(const emolip_lang *lang, int index);
  * db has, gives EMOLIP_SOURCE_TABLE; one whose viseme db lacks gives the
  * nearest db viseme by the symbol's features (EMOLIP_SOURCE_NEAREST); one
  * the table does not list gives the table's default entry
- * (EMOLIP_SOURCE_UNKNOWN). All three return EMOLIP_OK; errors are for bad
- * arguments only. */
+ * (EMOLIP_SOURCE_UNKNOWN). All three return EMOLIP_OK. Errors: ERR_ARG for
+ * a NULL argument, ERR_NOT_FOUND if db has no viseme at all of the kind the
+ * symbol needs. out->split is 1 unless there are two visemes; a stress digit
+ * (strip-stress tables) applies to vowels only. */
 EMOLIP_API int emolip_lang_lookup(const emolip_lang *lang, const emolip_db *db,
                                   const char *symbol, emolip_lookup *out);
 

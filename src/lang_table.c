@@ -632,9 +632,10 @@ static int parse(parser *p)
     int rc = emo_lines_next(&p->r, p->err, p->errcap);
     if (rc < 0)
         return rc;
-    if (rc == 0)
-        return fail(p, EMOLIP_ERR_PARSE, "empty file: expected 'emolip-lang %d'",
-                    LANG_FORMAT_MAX);
+    if (rc == 0) /* nothing but blanks and comments: point at the start */
+        return emo_err(p->err, p->errcap, EMOLIP_ERR_PARSE,
+                       "%s:1: empty file: expected 'emolip-lang %d'", p->r.source,
+                       LANG_FORMAT_MAX);
     if ((rc = parse_version(p)) != 0)
         return rc;
     while ((rc = emo_lines_next(&p->r, p->err, p->errcap)) > 0) {

@@ -140,7 +140,8 @@ void cli_list_names(const char *dir, const char *ext, cli_buf *out)
         n++;
     }
     closedir(d);
-    qsort(names, n, sizeof *names, compare_names);
+    if (n > 1)
+        qsort(names, n, sizeof *names, compare_names);
     for (size_t i = 0; i < n; i++) {
         cli_buf_printf(out, "%s%s", out->len ? " " : "", names[i]);
         free(names[i]);

@@ -160,6 +160,17 @@ static char *good_db(void)
 
 /* ---- editing the text ---- */
 
+/* The first n bytes of s, as a new string. */
+static char *copy(const char *s, size_t n)
+{
+    char *c = malloc(n + 1);
+    if (!c)
+        abort();
+    memcpy(c, s, n);
+    c[n] = '\0';
+    return c;
+}
+
 /* The 1-based line of the first occurrence of needle at or after the first
  * occurrence of anchor (NULL: the start). Exits if there is none: a bug in
  * the test itself. */
@@ -229,11 +240,14 @@ static emolip_db *load_ok(const char *s, size_t len, int at)
     return db;
 }
 
-/* Loads s (which it frees) under source (NULL: "<memory>"), expecting status
- * and "source:line: ...phrase...". at is the caller's line, for messages. */
+/* Loads s (which it frees; len SIZE_MAX: up to its NUL) under source (NULL:
+ * "<memory>"), expecting status and "source:line: ...phrase...". at is the
+ * caller's line, for messages. */
 static void expect_error(char *s, size_t len, const char *source, int status,
                          int line, const char *phrase, int at)
 {
+    if (len == SIZE_MAX)
+        len = strlen(s);
     char err[1024] = "";
     char prefix[300];
     int failed = check_failed_;
@@ -251,7 +265,7 @@ static void expect_error(char *s, size_t len, const char *source, int status,
 }
 
 #define EXPECT(s, status, line, phrase) \
-    expect_error((s), strlen(s), NULL, (status), (line), (phrase), __LINE__)
+    expect_error((s), SIZE_MAX, NULL, (status), (line), (phrase), __LINE__)
 
 /* ---- tests ---- */
 
@@ -459,9 +473,9 @@ static void test_format_line(void)
 {
     char *g = good_db();
     int first = line_of(g, NULL, "emolip-db 1");
-    expect_error(strdup(""), 0, NULL, EMOLIP_ERR_PARSE, 1, "empty file", __LINE__);
+    expect_error(copy("", 0), 0, NULL, EMOLIP_ERR_PARSE, 1, "empty file", __LINE__);
     expect_error(NULL, 0, "none.emodb", EMOLIP_ERR_PARSE, 1, "empty file", __LINE__);
-    EXPECT(strdup("# only a comment\n\n"), EMOLIP_ERR_PARSE, 2,
+    EXPECT(copy("# only a comment\n\n", 18), EMOLIP_ERR_PARSE, 2,
            "expected the format line 'emolip-db 1'");
     EXPECT(replace(g, NULL, "emolip-db 1", "emolip-lang 1"), EMOLIP_ERR_PARSE, first,
            "expected the format line 'emolip-db 1', found 'emolip-lang'");
@@ -502,16 +516,16 @@ static void test_text_errors(void)
     /* truncated: at a line boundary inside a block, and inside a line */
     const char *cut = find(g, "emotion joy", "vowel u stressed");
     cut = strchr(cut, '\n') + 1;
-    char *head = strndup(g, (size_t)(cut - g));
+    char *head = copy(g, (size_t)(cut - g));
     EXPECT(head, EMOLIP_ERR_PARSE, line_at(g, cut) - 1,
            "joy, vowel 'u' stressed: expected 7 parameter lines, found the end of "
            "the file after 0 (missing ULH, LLH, JAW, LW, UP, LP, LC)");
     cut = find(g, "emotion joy", "\nJAW ") + 8;
-    head = strndup(g, (size_t)(cut - g));
+    head = copy(g, (size_t)(cut - g));
     EXPECT(head, EMOLIP_ERR_PARSE, line_at(g, cut), "JAW: expected t1 P1 P2 P3, found 1");
     /* cut in the rules */
     cut = find(g, NULL, "compress-slow");
-    head = strndup(g, (size_t)(cut - g));
+    head = copy(g, (size_t)(cut - g));
     EXPECT(head, EMOLIP_ERR_PARSE, line_at(g, cut) - 1,
            "missing rule 'compress-slow' (found the end of the file");
     free(g);
@@ -523,7 +537,6 @@ static void test_structure_errors(void)
     int steep = line_of(g, NULL, "steepness");
     int neutral = line_of(g, NULL, "emotion neutral");
     int joy = line_of(g, NULL, "emotion joy");
-    int eof = line_count(g);
 
     EXPECT(replace(g, NULL, "steepness", "frobnicate 1\nsteepness"), EMOLIP_ERR_PARSE,
            steep, "unknown keyword 'frobnicate'");
@@ -543,9 +556,434 @@ static void test_structure_errors(void)
            EMOLIP_ERR_PARSE, neutral, "'viseme' after the rules began");
     EXPECT(replace(g, NULL, "emotion joy", "fapu 1 2 3\nemotion joy"), EMOLIP_ERR_PARSE,
            joy, "'fapu' after the emotions began");
-    EXPECT(replace(g, NULL, "viseme a", "provenance late\nviseme a"), EMOLIP_OK == 0
-               ? EMOLIP_ERR_PARSE : 0, 0, "") ; /* placeholder, replaced below */
+    EXPECT(replace(g, NULL, "contexts", "provenance late\ncontexts"), EMOLIP_ERR_PARSE,
+           steep - 1, "'provenance' after the visemes began");
     free(g);
+}
+
+/* A new text: s with the whole line holding the first needle after anchor
+ * replaced by line (given without its newline). */
+static char *replace_line(const char *s, const char *anchor, const char *needle,
+                          const char *line)
+{
+    const char *at = find(s, anchor, needle);
+    const char *start = at, *end = strchr(at, '\n');
+    while (start > s && start[-1] != '\n')
+        start--;
+    text t = {NULL, 0, 0};
+    text_addf(&t, "%.*s%s\n%s", (int)(start - s), s, line, end ? end + 1 : "");
+    return t.s;
+}
+
+static void test_viseme_errors(void)
+{
+    char *g = good_db();
+    int va = line_of(g, NULL, "viseme a"), vb = line_of(g, NULL, "viseme b");
+    int ctx = line_of(g, NULL, "contexts");
+
+    EXPECT(replace(g, NULL, "viseme b consonant", "viseme a consonant"),
+           EMOLIP_ERR_PARSE, vb, "viseme 'a' given twice (first at line 7)");
+    EXPECT(replace(g, NULL, "viseme b consonant", "viseme b semivowel"),
+           EMOLIP_ERR_PARSE, vb, "viseme 'b': expected 'vowel' or 'consonant', found "
+                                 "'semivowel'");
+    EXPECT(replace(g, NULL, "viseme b consonant", "viseme b"), EMOLIP_ERR_PARSE, vb,
+           "'viseme': expected NAME vowel|consonant FEATURES, found 1 tokens");
+    EXPECT(replace(g, NULL, "rank=1 ", ""), EMOLIP_ERR_PARSE, va,
+           "viseme 'a': missing 'rank=' (a vowel needs height, back, round, rank and "
+           "characteristic)");
+    EXPECT(replace(g, NULL, "manner=stop ", ""), EMOLIP_ERR_PARSE, vb,
+           "viseme 'b': missing 'manner=' (a consonant needs place, manner and voice)");
+    EXPECT(replace(g, NULL, "rank=1", "rank=1 colour=red"), EMOLIP_ERR_PARSE, va,
+           "viseme 'a': unknown feature 'colour'");
+    EXPECT(replace(g, NULL, "voice=1", "voice=1 rank=2"), EMOLIP_ERR_PARSE, vb,
+           "viseme 'b': 'rank' is not a consonant feature");
+    EXPECT(replace(g, NULL, "rank=1", "rank=1 place=velar"), EMOLIP_ERR_PARSE, va,
+           "viseme 'a': 'place' is not a vowel feature");
+    EXPECT(replace(g, NULL, "round=0", "round=0 round=1"), EMOLIP_ERR_PARSE, va,
+           "viseme 'a': feature 'round' given twice");
+    EXPECT(replace(g, NULL, "round=0", "round"), EMOLIP_ERR_PARSE, va,
+           "viseme 'a': expected KEY=VALUE, found 'round'");
+    EXPECT(replace(g, NULL, "round=0", "round=2"), EMOLIP_ERR_PARSE, va,
+           "viseme 'a': round: expected 0 or 1, found '2'");
+    EXPECT(replace(g, NULL, "height=open", "height=tall"), EMOLIP_ERR_PARSE, va,
+           "viseme 'a': height: expected close,");
+    EXPECT(replace(g, NULL, "height=open", "height=1.5"), EMOLIP_ERR_PARSE, va,
+           "found '1.5'");
+    EXPECT(replace(g, NULL, "back=central", "back=behind"), EMOLIP_ERR_PARSE, va,
+           "viseme 'a': back: expected front,");
+    EXPECT(replace(g, NULL, "rank=1", "rank=0"), EMOLIP_ERR_RANGE, va,
+           "viseme 'a': rank 0 is out of range [1, 99]");
+    EXPECT(replace(g, NULL, "rank=1", "rank=1.5"), EMOLIP_ERR_PARSE, va,
+           "viseme 'a': rank: expected a whole number, found '1.5'");
+    EXPECT(replace(g, NULL, "ULH,LLH,JAW", "ULH,XX"), EMOLIP_ERR_NOT_FOUND, va,
+           "viseme 'a': characteristic: unknown parameter 'XX'");
+    EXPECT(replace(g, NULL, "ULH,LLH,JAW", "ULH,ULH"), EMOLIP_ERR_PARSE, va,
+           "viseme 'a': characteristic: parameter ULH listed twice");
+    EXPECT(replace(g, NULL, "ULH,LLH,JAW", ""), EMOLIP_ERR_PARSE, va,
+           "viseme 'a': characteristic: expected comma-separated parameters, found ''");
+    EXPECT(replace(g, NULL, "ULH,LLH,JAW", "ULH,,JAW"), EMOLIP_ERR_PARSE, va,
+           "found 'ULH,,JAW'");
+    EXPECT(replace(g, NULL, "place=bilabial", "place=nasal"), EMOLIP_ERR_PARSE, vb,
+           "viseme 'b': unknown place 'nasal'");
+    EXPECT(replace(g, NULL, "manner=stop", "manner=bilabial"), EMOLIP_ERR_PARSE, vb,
+           "viseme 'b': unknown manner 'bilabial'");
+    EXPECT(replace(g, NULL, "viseme b ", "viseme b,m "), EMOLIP_ERR_PARSE, vb,
+           "viseme name 'b,m' contains a comma");
+    EXPECT(replace(g, NULL, "viseme b ", "viseme abcdefghijklmnopqrstuvwxyz0123456 "),
+           EMOLIP_ERR_LIMIT, vb, "is longer than 31 bytes");
+    EXPECT(replace(g, NULL, "contexts a i u", "contexts a i x"), EMOLIP_ERR_NOT_FOUND,
+           ctx, "'contexts': unknown viseme 'x'");
+    EXPECT(replace(g, NULL, "contexts a i u", "contexts a i b"), EMOLIP_ERR_PARSE, ctx,
+           "'contexts': 'b' is a consonant; contexts are vowels");
+    EXPECT(replace(g, NULL, "contexts a i u", "contexts a i a"), EMOLIP_ERR_PARSE, ctx,
+           "'contexts': 'a' listed twice");
+    EXPECT(replace(g, NULL, "contexts a i u", "contexts"), EMOLIP_ERR_PARSE, ctx,
+           "'contexts': expected at least one vowel");
+    free(g);
+}
+
+static void test_rule_errors(void)
+{
+    char *g = good_db();
+    int neutral = line_of(g, NULL, "emotion neutral");
+#define LINE(needle) line_of(g, NULL, needle)
+
+    EXPECT(drop_line(g, NULL, "tension-smooth"), EMOLIP_ERR_PARSE, neutral - 1,
+           "missing rule 'tension-smooth' (found 'emotion'; every rule is required)");
+    EXPECT(drop_line(g, NULL, "rate 0.3"), EMOLIP_ERR_PARSE, neutral - 1,
+           "missing rule 'rate'");
+    char *nofap = drop_line(g, NULL, "fap 4"), *t;
+    t = drop_line(nofap, NULL, "fap 5");
+    free(nofap);
+    nofap = drop_line(t, NULL, "fap 6");
+    free(t);
+    t = drop_line(nofap, NULL, "fap 63");
+    free(nofap);
+    EXPECT(t, EMOLIP_ERR_PARSE, neutral - 4, "missing 'fap' lines");
+    EXPECT(replace(g, NULL, "pause-hold 0.06", "pause-hold 0.06\npause-hold 0.1"),
+           EMOLIP_ERR_PARSE, LINE("pause-hold") + 1,
+           "'pause-hold' given twice (first at line 18)");
+    CHECK(LINE("pause-hold") == 18);
+    EXPECT(replace(g, NULL, "steepness 2.5 3.5 4.5 4.5", "steepness 2.5 3.5 4.5"),
+           EMOLIP_ERR_PARSE, LINE("steepness"), "'steepness': expected 4 numbers, found 3");
+    EXPECT(replace(g, NULL, "rate-floor 0.5", "rate-floor 0.5 0.6"), EMOLIP_ERR_PARSE,
+           LINE("rate-floor"), "'rate-floor': expected 1 number, found 2");
+    EXPECT(replace(g, NULL, "rate-floor 0.5", "rate-floor abc"), EMOLIP_ERR_PARSE,
+           LINE("rate-floor"), "'rate-floor': expected a number, found 'abc'");
+    EXPECT(replace(g, NULL, "rate-floor 0.5", "rate-floor nan"), EMOLIP_ERR_PARSE,
+           LINE("rate-floor"), "'rate-floor': expected a number, found 'nan'");
+    EXPECT(replace(g, NULL, "rate-floor 0.5", "rate-floor inf"), EMOLIP_ERR_PARSE,
+           LINE("rate-floor"), "found 'inf'");
+    EXPECT(replace(g, NULL, "rate-floor 0.5", "rate-floor 0"), EMOLIP_ERR_RANGE,
+           LINE("rate-floor"), "'rate-floor': 0 is out of range (0, 1]");
+    EXPECT(replace(g, NULL, "tension-smooth 0.3", "tension-smooth 2"), EMOLIP_ERR_RANGE,
+           LINE("tension-smooth"), "'tension-smooth': 2 is out of range [0, 1]");
+    EXPECT(replace(g, NULL, "compress-outer 0.6", "compress-outer -0.1"),
+           EMOLIP_ERR_RANGE, LINE("compress-outer"), "-0.1 is out of range [0, 10]");
+    EXPECT(replace(g, NULL, "steepness 2.5 3.5", "steepness 2.5 0"), EMOLIP_ERR_RANGE,
+           LINE("steepness"), "'steepness' value 2: 0 is out of range (0, 100]");
+    EXPECT(replace(g, NULL, "bilabial-protrusion 0.5 1.0", "bilabial-protrusion 0.5 0"),
+           EMOLIP_ERR_RANGE, LINE("bilabial-protrusion"),
+           "'bilabial-protrusion' value 2: 0 is out of range (0, 50]");
+    EXPECT(replace(g, NULL, "fapu 30 50 51", "fapu 30 0.5 51"), EMOLIP_ERR_RANGE,
+           LINE("fapu"), "'fapu' value 2: 0.5 is out of range [1, 1000]");
+
+    int grp = LINE("group bilabial");
+    EXPECT(replace(g, NULL, "group bilabial b ", "group bilabial x "),
+           EMOLIP_ERR_NOT_FOUND, grp, "group 'bilabial': unknown viseme 'x'");
+    EXPECT(replace(g, NULL, "group bilabial b ", "group bilabial b,a "),
+           EMOLIP_ERR_PARSE, grp, "group 'bilabial': 'a' is a vowel; groups hold "
+                                  "consonants");
+    EXPECT(replace(g, NULL, "group bilabial b ", "group bilabial b,b "),
+           EMOLIP_ERR_PARSE, grp, "group 'bilabial': 'b' listed twice");
+    EXPECT(replace(g, NULL, "group bilabial b ", "group bilabial b, "),
+           EMOLIP_ERR_PARSE, grp,
+           "group 'bilabial': expected comma-separated consonants, found 'b,'");
+    EXPECT(replace(g, NULL, "group fricative", "group bilabial"), EMOLIP_ERR_PARSE,
+           grp + 1, "group 'bilabial' given twice (first at line 14)");
+    EXPECT(replace(g, NULL, "ULH,LLH 0.35", "ULH,QQ 0.35"), EMOLIP_ERR_NOT_FOUND, grp,
+           "group 'bilabial': unknown parameter 'QQ'");
+    EXPECT(replace(g, NULL, "ULH,LLH 0.35 0.5", "ULH,LLH 1.5 0.5"), EMOLIP_ERR_RANGE, grp,
+           "group 'bilabial' W_VOWEL: 1.5 is out of range [0, 1]");
+    EXPECT(replace(g, NULL, "ULH,LLH 0.35 0.5", "ULH,LLH 0.35"), EMOLIP_ERR_PARSE, grp,
+           "'group': expected NAME MEMBERS PARAMS W_VOWEL W_CONS, found 4 tokens");
+
+    int rate = LINE("rate 0.3");
+    EXPECT(replace(g, NULL, "rate 0.3 0.55 0.5", "rate 0.3 0.55 0.3"), EMOLIP_ERR_RANGE,
+           rate, "'rate': X2 = 0.3 does not increase (X1 = 0.3)");
+    EXPECT(replace(g, NULL, "rate 0.3 0.55", "rate 0.3 0"), EMOLIP_ERR_RANGE, rate,
+           "'rate' Y1: 0 is out of range (0, 1]");
+    EXPECT(replace(g, NULL, "rate 0.3 0.55", "rate 0.3 1.1"), EMOLIP_ERR_RANGE, rate,
+           "'rate' Y1: 1.1 is out of range (0, 1]");
+    EXPECT(replace(g, NULL, "rate 0.3 0.55", "rate -1 0.55"), EMOLIP_ERR_RANGE, rate,
+           "'rate' X1: -1 is out of range (0, 100]");
+    EXPECT(replace(g, NULL, "rate 0.3 0.55 0.5 0.7 0.75 0.88 1.0 1.0", "rate 0.3 0.55 0.5"),
+           EMOLIP_ERR_PARSE, rate, "'rate': expected pairs X Y, found 3 numbers");
+    EXPECT(replace(g, NULL, "rate 0.3 0.55", "rate 0.3 x"), EMOLIP_ERR_PARSE, rate,
+           "'rate' Y1: expected a number, found 'x'");
+    EXPECT(replace(g, NULL, "rate-floor 0.5", "rate-floor 0.5\nrate 1 1"),
+           EMOLIP_ERR_PARSE, rate + 2, "'rate' given twice (first at line 16)");
+
+    int fap = LINE("fap 4");
+    EXPECT(replace(g, NULL, "fap 4 ULH", "fap 69 ULH"), EMOLIP_ERR_RANGE, fap,
+           "'fap': FAP 69 is out of range [1, 68]");
+    EXPECT(replace(g, NULL, "fap 4 ULH", "fap four ULH"), EMOLIP_ERR_PARSE, fap,
+           "'fap': expected a FAP number, found 'four'");
+    EXPECT(replace(g, NULL, "fap 4 ULH", "fap 4 QQ"), EMOLIP_ERR_NOT_FOUND, fap,
+           "fap 4: unknown parameter 'QQ'");
+    EXPECT(replace(g, NULL, "fap 4 ULH -1 MNS", "fap 4 ULH -1 FOO"),
+           EMOLIP_ERR_NOT_FOUND, fap, "fap 4 ULH: unknown unit 'FOO' (expected MNS, MW "
+                                      "or ENS)");
+    EXPECT(replace(g, NULL, "fap 4 ULH -1", "fap 4 ULH 101"), EMOLIP_ERR_RANGE, fap,
+           "fap 4 ULH COEF: 101 is out of range [-100, 100]");
+    EXPECT(replace(g, NULL, "fap 5 LLH", "fap 4 ULH"), EMOLIP_ERR_PARSE, fap + 1,
+           "fap 4 ULH given twice (first at line 33)");
+    CHECK(fap == 33);
+    EXPECT(replace(g, NULL, "fap 4 ULH -1 MNS", "fap 4 ULH -1"), EMOLIP_ERR_PARSE, fap,
+           "'fap': expected N PARAM COEF UNIT, found 3 tokens");
+    /* the same FAP from another parameter is allowed */
+    char *two = replace(g, NULL, "fap 5 LLH", "fap 4 LLH");
+    emolip_db_free(load_ok(two, strlen(two), __LINE__));
+    free(two);
+#undef LINE
+    free(g);
+}
+
+static void test_emotion_errors(void)
+{
+    char *g = good_db();
+    int neutral = line_of(g, NULL, "emotion neutral");
+    int joy = line_of(g, NULL, "emotion joy");
+    int eof = line_count(g);
+    int va = line_of(g, NULL, "vowel a stressed");
+    int vau = line_of(g, NULL, "vowel a unstressed");
+    int cb = line_of(g, NULL, "consonant b");
+
+    EXPECT(replace(g, NULL, "emotion joy", "emotion happy"), EMOLIP_ERR_NOT_FOUND, joy,
+           "unknown emotion 'happy' (expected neutral, joy,");
+    EXPECT(replace(g, NULL, "emotion joy", "emotion neutral"), EMOLIP_ERR_PARSE, joy,
+           "emotion 'neutral' given twice (first at line 39)");
+    CHECK(neutral == 39);
+    EXPECT(replace(g, NULL, "emotion joy", "emotion joy please"), EMOLIP_ERR_PARSE, joy,
+           "'emotion': expected one NAME, found 2 tokens");
+    EXPECT(replace(g, NULL, "emotion neutral", "emotion sadness"), EMOLIP_ERR_PARSE, eof,
+           "missing 'emotion neutral' (found the end of the file; the neutral targets "
+           "are required)");
+    EXPECT(replace(g, NULL, "emotion neutral\n", ""), EMOLIP_ERR_PARSE, neutral,
+           "'vowel' block before any 'emotion' line");
+
+    /* an incomplete emotion: at the end of the file, or at the next emotion */
+    char *s = make_db(2, EMOLIP_EMOTION_JOY, V_U, 0);
+    int s_joy = line_of(s, NULL, "emotion joy"), s_eof = line_count(s);
+    char want[128];
+    snprintf(want, sizeof want,
+             "emotion 'joy' (line %d) is incomplete: no vowel 'u' unstressed", s_joy);
+    EXPECT(s, EMOLIP_ERR_PARSE, s_eof, want);
+    s = make_db(2, EMOLIP_EMOTION_NEUTRAL, V_S, 0);
+    s_joy = line_of(s, NULL, "emotion joy");
+    EXPECT(s, EMOLIP_ERR_PARSE, s_joy,
+           "emotion 'neutral' (line 39) is incomplete: no consonant 's'");
+    s = make_db(1, EMOLIP_EMOTION_NEUTRAL, V_I, 1);
+    s_eof = line_count(s);
+    EXPECT(s, EMOLIP_ERR_PARSE, s_eof,
+           "emotion 'neutral' (line 39) is incomplete: no vowel 'i' stressed");
+    /* neutral alone is a complete database */
+    s = make_db(1, -1, -1, -1);
+    emolip_db *db = load_ok(s, strlen(s), __LINE__);
+    CHECK(db && emolip_db_has_emotion(db, 0) && !emolip_db_has_emotion(db, 1));
+    emolip_db_free(db);
+    free(s);
+
+    /* block lines */
+    EXPECT(replace(g, NULL, "vowel a stressed", "vowel b stressed"), EMOLIP_ERR_PARSE, va,
+           "'b' is a consonant, not a vowel");
+    EXPECT(replace(g, NULL, "consonant b", "consonant a"), EMOLIP_ERR_PARSE, cb,
+           "'a' is a vowel, not a consonant");
+    EXPECT(replace(g, NULL, "consonant b", "consonant q"), EMOLIP_ERR_NOT_FOUND, cb,
+           "consonant: unknown viseme 'q' (not on a 'viseme' line)");
+    EXPECT(replace(g, NULL, "vowel a stressed", "vowel a loud"), EMOLIP_ERR_PARSE, va,
+           "vowel 'a': expected 'stressed' or 'unstressed', found 'loud'");
+    EXPECT(replace(g, NULL, "vowel a stressed 0.", "vowel a stressed 0 #"),
+           EMOLIP_ERR_RANGE, va, "vowel 'a' stressed duration: 0 is out of range (0, 5]");
+    EXPECT(replace(g, NULL, "vowel a stressed 0.", "vowel a stressed 6 #"),
+           EMOLIP_ERR_RANGE, va, "6 is out of range (0, 5]");
+    EXPECT(replace(g, NULL, "consonant b 0.", "consonant b x #"), EMOLIP_ERR_PARSE, cb,
+           "consonant 'b' duration: expected a number, found 'x'");
+    EXPECT(replace(g, NULL, "vowel a stressed 0.", "vowel a stressed #"),
+           EMOLIP_ERR_PARSE, va, "'vowel': expected NAME stressed|unstressed DURATION, "
+                                 "found 2 tokens");
+    int jvi = line_of(g, "emotion joy", "vowel i stressed");
+    snprintf(want, sizeof want, "joy, vowel 'a' stressed given twice (first at line %d)",
+             line_of(g, "emotion joy", "vowel a stressed"));
+    EXPECT(replace(g, "emotion joy", "vowel i stressed", "vowel a stressed"),
+           EMOLIP_ERR_PARSE, jvi, want);
+
+    /* parameter lines */
+    EXPECT(drop_line(g, "emotion neutral", "\nLW "), EMOLIP_ERR_PARSE, vau - 1,
+           "neutral, vowel 'a' stressed: expected 7 parameter lines, found 'vowel' after "
+           "6 (missing LW)");
+    EXPECT(replace(g, "emotion neutral", "\nLW ", "\nULH "), EMOLIP_ERR_PARSE, va + 4,
+           "neutral, vowel 'a' stressed: parameter line ULH given twice");
+    EXPECT(replace(g, NULL, "vowel a unstressed", "LC 0.5 0 0 0\nvowel a unstressed"),
+           EMOLIP_ERR_PARSE, vau,
+           "LC: an eighth parameter line: neutral, vowel 'a' stressed already has its 7");
+    EXPECT(replace(g, NULL, "emotion neutral\n", "emotion neutral\nULH 0.5 0 0 0\n"),
+           EMOLIP_ERR_PARSE, neutral + 1,
+           "parameter line 'ULH' outside a vowel or consonant block");
+    EXPECT(replace(g, NULL, "name test\n", "name test\nULH 0.5 0 0 0\n"),
+           EMOLIP_ERR_PARSE, 4, "missing the 'contexts' line (found 'ULH'");
+    EXPECT(replace_line(g, "emotion neutral", "\nULH ", "ULH 0.5 nan 1 1"),
+           EMOLIP_ERR_PARSE, va + 1,
+           "neutral, vowel 'a' stressed: ULH P1: expected a number, found 'nan'");
+    EXPECT(replace_line(g, "emotion neutral", "\nULH ", "ULH 0.5 1 60 1"),
+           EMOLIP_ERR_RANGE, va + 1,
+           "neutral, vowel 'a' stressed: ULH P2: 60 is out of range [-50, 50]");
+    EXPECT(replace_line(g, "emotion neutral", "\nULH ", "ULH 0.5 1 1 -50.5"),
+           EMOLIP_ERR_RANGE, va + 1, "ULH P3: -50.5 is out of range [-50, 50]");
+    EXPECT(replace_line(g, "emotion neutral", "\nULH ", "ULH 1 1 1 1"),
+           EMOLIP_ERR_RANGE, va + 1, "ULH t1: 1 is out of range (0, 1)");
+    EXPECT(replace_line(g, "emotion neutral", "\nULH ", "ULH 0.5 1 1"),
+           EMOLIP_ERR_PARSE, va + 1, "ULH: expected t1 P1 P2 P3, found 3 numbers");
+    EXPECT(replace_line(g, "consonant b", "\nLW ", "LW 0.5 1 0.5 1"), EMOLIP_ERR_PARSE,
+           cb + 4, "neutral, consonant 'b': LW: expected a time and a value for each "
+                   "of the 3 contexts (6 numbers), found 4");
+    EXPECT(replace_line(g, "consonant b", "\nLW ", "LW 1.5 1 0.5 1 0.5 1"),
+           EMOLIP_ERR_RANGE, cb + 4,
+           "neutral, consonant 'b': LW time in context 'a': 1.5 is out of range [0, 1]");
+    EXPECT(replace_line(g, "consonant b", "\nLW ", "LW 0.5 1 0.5 -51 0.5 1"),
+           EMOLIP_ERR_RANGE, cb + 4, "LW value in context 'i': -51 is out of range");
+    /* times at the ends of a consonant are valid */
+    s = replace_line(g, "consonant b", "\nLW ", "LW 0 1 1 1 0.5 1");
+    emolip_db_free(load_ok(s, strlen(s), __LINE__));
+    free(s);
+    free(g);
+}
+
+/* s with count lines made by line(i, buf) inserted before the first needle. */
+static char *insert_lines(const char *s, const char *needle, int count,
+                          void (*line)(int i, text *t))
+{
+    text t = {NULL, 0, 0};
+    text_addf(&t, "%s", "");
+    for (int i = 0; i < count; i++)
+        line(i, &t);
+    text_addf(&t, "%s", needle);
+    char *out = replace(s, NULL, needle, t.s);
+    free(t.s);
+    return out;
+}
+
+static void viseme_line(int i, text *t)
+{
+    text_addf(t, "viseme c%d consonant place=alveolar manner=stop voice=0\n", i);
+}
+
+static void group_line(int i, text *t)
+{
+    text_addf(t, "group g%d b ULH 0.1 0.1\n", i);
+}
+
+static void fap_line(int i, text *t)
+{
+    text_addf(t, "fap %d JAW 1 MNS\n", 7 + i);
+}
+
+static void test_limits(void)
+{
+    char *g = good_db();
+    int ctx = line_of(g, NULL, "contexts");
+    /* 5 visemes + 59 = 64 is fine; the 65th is not */
+    char *s = insert_lines(g, "contexts", 59, viseme_line);
+    emolip_db *db = load_ok(s, strlen(s), __LINE__);
+    CHECK(db && emolip_db_viseme_count(db) == 64);
+    emolip_db_free(db);
+    free(s);
+    EXPECT(insert_lines(g, "contexts", 60, viseme_line), EMOLIP_ERR_LIMIT, ctx + 59,
+           "viseme 'c59': more than 64 visemes");
+    EXPECT(replace(g, NULL, "contexts a i u", "contexts a i u a i u a i u"),
+           EMOLIP_ERR_LIMIT, ctx, "'contexts': 9 vowels, at most 8");
+    int rate = line_of(g, NULL, "rate 0.3");
+    EXPECT(insert_lines(g, "rate 0.3", 15, group_line), EMOLIP_ERR_LIMIT, rate + 14,
+           "group 'g14': more than 16 groups");
+    int fapu = line_of(g, NULL, "fapu");
+    EXPECT(insert_lines(g, "fapu", 61, fap_line), EMOLIP_ERR_LIMIT, fapu + 60,
+           "fap 67 JAW: more than 64 'fap' lines");
+    text r = {NULL, 0, 0};
+    text_addf(&r, "rate");
+    for (int i = 1; i <= 17; i++)
+        text_addf(&r, " %d 1", i);
+    EXPECT(replace_line(g, NULL, "rate 0.3", r.s), EMOLIP_ERR_LIMIT, rate,
+           "'rate': 17 points, at most 16");
+    free(r.s);
+    free(g);
+}
+
+static void test_files(void)
+{
+    const char *path = EMOLIP_BINARY_DIR "/test_database.tmp.emodb";
+    char *g = good_db();
+    char err[1024];
+    emolip_db *db = (emolip_db *)1;
+    FILE *f = fopen(path, "wb");
+    CHECK(f != NULL);
+    if (f) {
+        fputs(g, f);
+        fclose(f);
+        CHECK_STATUS(emolip_db_load(&db, path, err, sizeof err), EMOLIP_OK);
+        CHECK(db && emolip_db_viseme_count(db) == NVIS);
+        emolip_db_free(db);
+    }
+    /* errors name the path as given */
+    char *bad = replace(g, NULL, "emolip-db 1", "emolip-db 2");
+    f = fopen(path, "wb");
+    if (f) {
+        fputs(bad, f);
+        fclose(f);
+        char want[512];
+        snprintf(want, sizeof want, "%s:2: unsupported database format version 2", path);
+        CHECK_STATUS(emolip_db_load(&db, path, err, sizeof err), EMOLIP_ERR_VERSION);
+        CHECK(db == NULL);
+        CHECK_CONTAINS(err, want);
+    }
+    free(bad);
+    remove(path);
+    /* under a source name of the caller's */
+    expect_error(replace(g, NULL, "rate-floor 0.5", "rate-floor 2"),
+                 strlen(g), "mine.emodb", EMOLIP_ERR_RANGE,
+                 line_of(g, NULL, "rate-floor"), "'rate-floor': 2 is out of range",
+                 __LINE__);
+    free(g);
+
+    const char *missing = EMOLIP_BINARY_DIR "/no/such/dir/missing.emodb";
+    db = (emolip_db *)1;
+    CHECK_STATUS(emolip_db_load(&db, missing, err, sizeof err), EMOLIP_ERR_IO);
+    CHECK(db == NULL);
+    CHECK_CONTAINS(err, missing);
+    CHECK_CONTAINS(err, "cannot open");
+    CHECK_STATUS(emolip_db_load(&db, NULL, err, sizeof err), EMOLIP_ERR_ARG);
+    CHECK_STATUS(emolip_db_load(NULL, missing, err, sizeof err), EMOLIP_ERR_ARG);
+}
+
+/* The shipped database, when it is there (it is generated separately). */
+static void test_default_db(void)
+{
+    const char *path = EMOLIP_SOURCE_DIR "/data/default.emodb";
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        printf("test_database: %s absent, not checked\n", path);
+        return;
+    }
+    fclose(f);
+    char err[1024];
+    emolip_db *db = NULL;
+    int rc = emolip_db_load(&db, path, err, sizeof err);
+    CHECK_MSG(rc == EMOLIP_OK, "%s", err);
+    if (db) {
+        CHECK(emolip_db_viseme_count(db) > 0);
+        CHECK(emolip_db_has_emotion(db, EMOLIP_EMOTION_NEUTRAL));
+        CHECK(emolip_db_viseme_find(db, "a") >= 0);
+    }
+    emolip_db_free(db);
 }
 
 int main(void)
@@ -556,5 +994,11 @@ int main(void)
     test_format_line();
     test_text_errors();
     test_structure_errors();
+    test_viseme_errors();
+    test_rule_errors();
+    test_emotion_errors();
+    test_limits();
+    test_files();
+    test_default_db();
     return check_report("test_database");
 }

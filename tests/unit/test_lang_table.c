@@ -18,6 +18,14 @@
 
 #define SRC EMOLIP_SOURCE_DIR
 
+#define TAB EMOLIP_SOURCE_TABLE
+#define NEAR EMOLIP_SOURCE_NEAREST
+#define UNK EMOLIP_SOURCE_UNKNOWN
+#define VOW EMOLIP_KIND_VOWEL
+#define CON EMOLIP_KIND_CONSONANT
+#define PAU EMOLIP_KIND_PAUSE
+#define ANY -2 /* expect_lookup: do not check */
+
 /* ------------------------------------------------------------------------ */
 /* Helpers                                                                  */
 /* ------------------------------------------------------------------------ */
@@ -115,7 +123,7 @@ static const char *vname(const emolip_db *db, const emolip_lookup *lk, int i)
 }
 
 /* Looks symbol up and checks source, kind and the viseme names ("a", "t+s"
- * or "-" for a pause). stress is checked unless it is -2. */
+ * or "-" for a pause). kind and stress are checked unless they are ANY. */
 static void expect_lookup_(const emolip_lang *lang, const emolip_db *db,
                            const char *symbol, int source, int kind,
                            const char *visemes, int stress, int where)
@@ -135,8 +143,9 @@ static void expect_lookup_(const emolip_lang *lang, const emolip_db *db,
               where, symbol, got, visemes);
     CHECK_MSG(lk.source == source, "case at line %d: '%s': source %d, want %d",
               where, symbol, (int)lk.source, source);
-    CHECK_MSG(lk.kind == kind, "case at line %d: '%s': kind %d, want %d", where,
-              symbol, (int)lk.kind, kind);
+    if (kind != ANY)
+        CHECK_MSG(lk.kind == kind, "case at line %d: '%s': kind %d, want %d", where,
+                  symbol, (int)lk.kind, kind);
     if (stress != -2)
         CHECK_MSG(lk.stress == stress, "case at line %d: '%s': stress %d, want %d",
                   where, symbol, (int)lk.stress, stress);
@@ -151,14 +160,6 @@ static void expect_lookup_(const emolip_lang *lang, const emolip_db *db,
 #define expect_lookup(lang, db, symbol, source, kind, visemes, stress)          \
     expect_lookup_((lang), (db), (symbol), (source), (kind), (visemes), (stress), \
                    __LINE__)
-
-#define TAB EMOLIP_SOURCE_TABLE
-#define NEAR EMOLIP_SOURCE_NEAREST
-#define UNK EMOLIP_SOURCE_UNKNOWN
-#define VOW EMOLIP_KIND_VOWEL
-#define CON EMOLIP_KIND_CONSONANT
-#define PAU EMOLIP_KIND_PAUSE
-#define ANY -2
 
 /* ------------------------------------------------------------------------ */
 /* 1. The parser                                                            */

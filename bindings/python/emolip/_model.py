@@ -1,0 +1,400 @@
+"""The loaded, immutable objects: viseme databases, language tables, emotions."""
+
+import ctypes
+import math
+import os
+import re
+from typing import NamedTuple, Optional, Tuple
+
+from . import _ffi
+from ._support import (EMOTIONS, KINDS, LIPS, SOURCES, EmolipError, Status, call_loader,
+                       data_listing, decode, encode, find_data_file, lib)
+
+__all__ = ["Database", "Language", "Emotion", "Viseme", "Lookup"]
+
+NLIPS = len(LIPS)
+NEMOTIONS = len(EMOTIONS)
+
+
+def lip_index(lip):
+    """'ULH' (any case) or 0..6 -> 0..6."""
+    if isinstance(lip, str):
+        try:
+            return LIPS.index(lip.upper())
+        except ValueError:
+            raise EmolipError(Status.ERR_NOT_FOUND, "no labial parameter %r (one of %s)"
+                              % (lip, ", ".join(LIPS))) from None
+    if not 0 <= int(lip) < NLIPS:
+        raise EmolipError(Status.ERR_RANGE, "labial parameter %r out of 0..%d" % (lip, NLIPS - 1))
+    return int(lip)
+
+
+def emotion_id(emotion):
+    """'joy' (any case) or 0..6 -> the recorded emotion's id."""
+    if isinstance(emotion, str):
+        try:
+            return EMOTIONS.index(emotion.lower())
+        except ValueError:
+            raise EmolipError(Status.ERR_NOT_FOUND, "no recorded emotion %r (one of %s)"
+                              % (emotion, ", ".join(EMOTIONS))) from None
+    if isinstance(emotion, bool) or not 0 <= int(emotion) < NEMOTIONS:
+        raise EmolipError(Status.ERR_RANGE, "recorded emotion %r out of 0..%d"
+                          % (emotion, NEMOTIONS - 1))
+    return int(emotion)
+
+
+def _read_source(source):
+    if isinstance(source, str):
+        return source.encode("utf-8")
+    return bytes(source)
+
+
+class Viseme(NamedTuple):
+    """A viseme of a database: its number, name, kind ('vowel' or
+    'consonant') and number of target points per parameter."""
+    index: int
+    name: str
+    kind: str
+    points: int
+
+
+class Database:
+    """A viseme database: the target points of every viseme for each recorded
+    emotion, reference durations and the constants of the model's rules.
+
+    ``Database()`` loads the shipped default database (data/default.emodb,
+    found through $EMOLIP_DATA_DIR, next to the library or in the source
+    tree); ``Database(path)`` loads a file. Immutable: share one database
+    between any number of sessions and threads.
+    """
+
+    def __init__(self, path=None):
+        if path is None:
+            path = find_data_file("default.emodb")
+            if path is None:
+                raise EmolipError(Status.ERR_IO, "cannot find the default database "
+                                  "default.emodb: set EMOLIP_DATA_DIR to the directory "
+                                  "holding it, or give a path")
+        self.path = os.fspath(path)
+        self._ptr = call_loader(lib().emolip_db_load, ctypes.POINTER(_ffi.emolip_db)(),
+                                encode(self.path, "path"))
+        self._setup()
+
+    @classmethod
+    def from_text(cls, text, source_name="<memory>"):
+        """A database from its text (str or bytes); source_name names it in errors."""
+        self = cls.__new__(cls)
+        data = _read_source(text)
+        self.path = None
+        self._ptr = call_loader(lib().emolip_db_load_mem, ctypes.POINTER(_ffi.emolip_db)(),
+                                data, len(data), encode(source_name, "source_name"))
+        self._setup()
+        return self
+
+    def _setup(self):
+        L, p = lib(), self._ptr
+        self._lib = L
+        self.name = decode(L.emolip_db_name(p))
+        self.provenance = decode(L.emolip_db_provenance(p))
+        self.format_version = L.emolip_db_format_version(p)
+        visemes = []
+        for i in range(L.emolip_db_viseme_count(p)):
+            visemes.append(Viseme(i, decode(L.emolip_db_viseme_name(p, i)),
+                                  KINDS.get(L.emolip_db_viseme_kind(p, i), "?"),
+                                  L.emolip_db_viseme_points(p, i)))
+        self.visemes = tuple(visemes)
+        self._by_name = {v.name: v for v in visemes}
+        self.contexts = tuple(self.visemes[L.emolip_db_context_viseme(p, c)].name
+                              for c in range(L.emolip_db_context_count(p)))
+        self.emotions = tuple(e for i, e in enumerate(EMOTIONS) if L.emolip_db_has_emotion(p, i))
+        m, w, e = ctypes.c_double(), ctypes.c_double(), ctypes.c_double()
+        self._check(L.emolip_db_default_fapu(p, ctypes.byref(m), ctypes.byref(w), ctypes.byref(e)))
+        self.default_fapu = (m.value, w.value, e.value)
+
+    def __del__(self):
+        ptr = getattr(self, "_ptr", None)
+        if ptr:
+            self._lib.emolip_db_free(ptr)
+            self._ptr = None
+
+    def __repr__(self):
+        return "<emolip.Database %r: %d visemes, emotions %s>" % (
+            self.name, len(self.visemes), ", ".join(self.emotions))
+
+    @staticmethod
+    def _check(status, what=""):
+        if status < 0:
+            raise EmolipError(status, what or None)
+        return status
+
+    def viseme(self, name_or_index):
+        """The Viseme of a name or number."""
+        if isinstance(name_or_index, str):
+            try:
+                return self._by_name[name_or_index]
+            except KeyError:
+                raise EmolipError(Status.ERR_NOT_FOUND, "database %r has no viseme %r"
+                                  % (self.name, name_or_index)) from None
+        try:
+            return self.visemes[name_or_index]
+        except (IndexError, TypeError):
+            raise EmolipError(Status.ERR_RANGE, "viseme %r out of 0..%d"
+                              % (name_or_index, len(self.visemes) - 1)) from None
+
+    def has_emotion(self, emotion):
+        """True if the database holds targets for the recorded emotion."""
+        return bool(self._lib.emolip_db_has_emotion(self._ptr, emotion_id(emotion)))
+
+    def target(self, viseme, lip, point=0, slot=0, emotion="neutral"):
+        """One recorded target point as (time as a fraction of the phoneme's
+        duration, value in mm). slot is the stress of a vowel (0, 1) or the
+        context number of a consonant; point 0 is P1, 1 P2, 2 P3."""
+        t, v = ctypes.c_double(), ctypes.c_double()
+        self._check(self._lib.emolip_db_target(
+            self._ptr, emotion_id(emotion), self.viseme(viseme).index, slot, lip_index(lip),
+            point, ctypes.byref(t), ctypes.byref(v)),
+            "no target %s/%s point %s slot %s for %s" % (viseme, lip, point, slot, emotion))
+        return (t.value, v.value)
+
+    def duration(self, viseme, slot=0, emotion="neutral"):
+        """Reference duration in seconds of a viseme in a slot, as recorded."""
+        s = ctypes.c_double()
+        self._check(self._lib.emolip_db_duration(self._ptr, emotion_id(emotion),
+                                                 self.viseme(viseme).index, slot,
+                                                 ctypes.byref(s)),
+                    "no duration for %s slot %s (%s)" % (viseme, slot, emotion))
+        return s.value
+
+
+class Lookup(NamedTuple):
+    """What a language table makes of a symbol for a database."""
+    symbol: str
+    kind: str                  # 'pause', 'vowel' or 'consonant'
+    source: str                # 'table', 'nearest' or 'unknown'
+    visemes: Tuple[str, ...]   # () for a pause, else one or two viseme names
+    stress: Optional[bool]     # as the table says; None if it says nothing
+    split: float               # fraction of the duration given to visemes[0]
+
+    @property
+    def fallback(self):
+        """True when the viseme is not the one the table names for the symbol."""
+        return self.source != "table"
+
+
+_NAME = re.compile(r"^[A-Za-z0-9_.-]+$")
+
+
+class Language:
+    """A phoneme-to-viseme conversion table for one language or phone set.
+
+    ``Language("it")``, ``Language("en")``, ``Language("fr")`` load the shipped
+    tables (lang_tables/NAME.tsv); any other argument is a path. Immutable and
+    shareable across threads.
+    """
+
+    def __init__(self, name_or_path):
+        path = os.fspath(name_or_path)
+        if not os.path.isfile(path) and _NAME.match(path) and not path.endswith(".tsv"):
+            found = find_data_file("lang_tables", path + ".tsv",
+                                   alternatives=(os.path.join("..", "lang_tables", path + ".tsv"),))
+            if found is None:
+                raise EmolipError(Status.ERR_NOT_FOUND, "no language table %r (shipped: %s); "
+                                  "give a path to a .tsv table" % (path, ", ".join(
+                                      self.available()) or "none found"))
+            path = found
+        self.path = path
+        self._ptr = call_loader(lib().emolip_lang_load, ctypes.POINTER(_ffi.emolip_lang)(),
+                                encode(path, "path"))
+        self._setup()
+
+    @classmethod
+    def from_text(cls, text, source_name="<memory>"):
+        """A table from its text (str or bytes); source_name names it in errors."""
+        self = cls.__new__(cls)
+        data = _read_source(text)
+        self.path = None
+        self._ptr = call_loader(lib().emolip_lang_load_mem, ctypes.POINTER(_ffi.emolip_lang)(),
+                                data, len(data), encode(source_name, "source_name"))
+        self._setup()
+        return self
+
+    @staticmethod
+    def available():
+        """Names of the shipped tables that can be found ('en', 'fr', 'it' ...)."""
+        return data_listing("lang_tables", ".tsv",
+                            alternatives=(os.path.join("..", "lang_tables"),))
+
+    def _setup(self):
+        L = self._lib = lib()
+        self.name = decode(L.emolip_lang_name(self._ptr))
+        self.phoneset = decode(L.emolip_lang_phoneset(self._ptr))
+        self.symbols = tuple(decode(L.emolip_lang_symbol(self._ptr, i))
+                             for i in range(L.emolip_lang_symbol_count(self._ptr)))
+        self._pause = {}
+
+    def __del__(self):
+        ptr = getattr(self, "_ptr", None)
+        if ptr:
+            self._lib.emolip_lang_free(ptr)
+            self._ptr = None
+
+    def __repr__(self):
+        return "<emolip.Language %r: %d symbols>" % (self.name, len(self.symbols))
+
+    def lookup(self, symbol, db):
+        """What the table makes of symbol for database db (a Lookup)."""
+        out = _ffi.emolip_lookup()
+        status = self._lib.emolip_lang_lookup(self._ptr, db._ptr, encode(symbol, "symbol"),
+                                              ctypes.byref(out))
+        if status < 0:
+            raise EmolipError(status, "cannot look up %r" % symbol)
+        visemes = tuple(db.visemes[out.viseme[i]].name for i in range(out.nvisemes))
+        return Lookup(symbol, KINDS.get(out.kind, "?"), SOURCES.get(out.source, "?"), visemes,
+                      None if out.stress < 0 else bool(out.stress), out.split)
+
+    def pause_symbol(self, db):
+        """The table's first pause symbol ('#' in Italian, 'pau' in English):
+        what a session pushes for a silence given as the empty symbol."""
+        key = id(db)
+        if key not in self._pause:
+            found = None
+            for s in self.symbols:
+                if self.lookup(s, db).kind == "pause":
+                    found = s
+                    break
+            self._pause[key] = found
+        if self._pause[key] is None:
+            raise EmolipError(Status.ERR_NOT_FOUND, "language table %r has no pause symbol"
+                              % self.name)
+        return self._pause[key]
+
+
+def _matrix_values(rows):
+    """7 rows of 7, or 49 values, or a numpy array of either shape -> 49 floats."""
+    if hasattr(rows, "tolist"):
+        rows = rows.tolist()
+    rows = list(rows)
+    if len(rows) == NEMOTIONS and all(not isinstance(r, (int, float)) for r in rows):
+        values = []
+        for i, r in enumerate(rows):
+            r = list(r)
+            if len(r) != NLIPS:
+                raise EmolipError(Status.ERR_ARG, "emotion matrix row %d (%s) has %d values, "
+                                  "not %d" % (i, EMOTIONS[i], len(r), NLIPS))
+            values.extend(float(v) for v in r)
+        return values
+    if len(rows) == NEMOTIONS * NLIPS:
+        return [float(v) for v in rows]
+    raise EmolipError(Status.ERR_ARG, "an emotion matrix is %d rows (recorded emotions) of %d "
+                      "values (labial parameters)" % (NEMOTIONS, NLIPS))
+
+
+class Emotion:
+    """An emotion: a 7x7 matrix mixing the recorded emotions' targets, rows
+    the recorded emotions (neutral ... sadness), columns the labial parameters
+    (ULH ... LC); each column sums to 1.
+
+    Make one with :meth:`recorded`, :meth:`from_matrix`, :meth:`mix`,
+    :meth:`load` or :meth:`named`.
+    """
+
+    def __init__(self, _ptr):
+        self._lib = lib()
+        self._ptr = _ptr
+        self.name = decode(self._lib.emolip_emotion_name(_ptr))
+        values = (ctypes.c_double * (NEMOTIONS * NLIPS))()
+        status = self._lib.emolip_emotion_matrix(_ptr, values)
+        if status < 0:
+            raise EmolipError(status)
+        self.matrix = tuple(tuple(values[r * NLIPS:(r + 1) * NLIPS]) for r in range(NEMOTIONS))
+
+    @classmethod
+    def recorded(cls, emotion):
+        """A recorded emotion by name ('neutral', 'joy', 'surprise', 'fear',
+        'anger', 'disgust', 'sadness') or id."""
+        out = ctypes.POINTER(_ffi.emolip_emotion)()
+        status = lib().emolip_emotion_recorded(ctypes.byref(out), emotion_id(emotion))
+        if status < 0:
+            raise EmolipError(status, "no recorded emotion %r" % (emotion,))
+        return cls(out)
+
+    @classmethod
+    def from_matrix(cls, rows, name=None):
+        """An emotion from its matrix: 7 rows (recorded emotions) of 7 values
+        (labial parameters), or 49 values row by row. Each column must sum to 1."""
+        values = (ctypes.c_double * (NEMOTIONS * NLIPS))(*_matrix_values(rows))
+        return cls(call_loader(lib().emolip_emotion_from_matrix,
+                               ctypes.POINTER(_ffi.emolip_emotion)(),
+                               None if name is None else encode(name, "name"), values))
+
+    @classmethod
+    def mix(cls, weights, name=None):
+        """The same mixture for every labial parameter: weights maps recorded
+        emotions to fractions summing to 1, e.g. ``{"neutral": 0.3, "joy": 0.7}``."""
+        rows = [[0.0] * NLIPS for _ in range(NEMOTIONS)]
+        for emotion, w in dict(weights).items():
+            rows[emotion_id(emotion)] = [float(w)] * NLIPS
+        if name is None:
+            name = "+".join("%s*%g" % (EMOTIONS[emotion_id(e)], w) for e, w in dict(weights).items())
+        return cls.from_matrix(rows, name=name)
+
+    @classmethod
+    def load(cls, path):
+        """An emotion matrix file (data/FORMAT.md, "Emotion matrices")."""
+        return cls(call_loader(lib().emolip_emotion_load, ctypes.POINTER(_ffi.emolip_emotion)(),
+                               encode(path, "path")))
+
+    @classmethod
+    def from_text(cls, text, source_name="<memory>"):
+        """An emotion matrix from its text (str or bytes)."""
+        data = _read_source(text)
+        return cls(call_loader(lib().emolip_emotion_load_mem,
+                               ctypes.POINTER(_ffi.emolip_emotion)(), data, len(data),
+                               encode(source_name, "source_name")))
+
+    @classmethod
+    def named(cls, name):
+        """A recorded emotion by name, else a shipped matrix (data/emotions/NAME.emo,
+        e.g. 'light-joy'), else a matrix file at the path name."""
+        if isinstance(name, str) and name.lower() in EMOTIONS:
+            return cls.recorded(name)
+        path = os.fspath(name)
+        if os.path.isfile(path):
+            return cls.load(path)
+        if _NAME.match(path):
+            found = find_data_file("emotions", path + ".emo")
+            if found:
+                return cls.load(found)
+        raise EmolipError(Status.ERR_NOT_FOUND, "no emotion %r: not a recorded emotion (%s), "
+                          "not a shipped matrix (%s) and not a file" % (
+                              name, ", ".join(EMOTIONS),
+                              ", ".join(data_listing("emotions", ".emo")) or "none found"))
+
+    def __del__(self):
+        ptr = getattr(self, "_ptr", None)
+        if ptr:
+            self._lib.emolip_emotion_free(ptr)
+            self._ptr = None
+
+    def __repr__(self):
+        return "<emolip.Emotion %r>" % self.name
+
+    def weights(self, lip):
+        """The column of one labial parameter as {recorded emotion: weight}, zeros left out."""
+        c = lip_index(lip)
+        return {EMOTIONS[r]: self.matrix[r][c] for r in range(NEMOTIONS) if self.matrix[r][c]}
+
+
+def as_emotion(emotion):
+    """None, a name, an id, a path or an Emotion -> an Emotion."""
+    if emotion is None:
+        return Emotion.recorded("neutral")
+    if isinstance(emotion, Emotion):
+        return emotion
+    if isinstance(emotion, int) and not isinstance(emotion, bool):
+        return Emotion.recorded(emotion)
+    return Emotion.named(emotion)
+
+
+def is_nan(x):
+    return isinstance(x, float) and math.isnan(x)

@@ -1,0 +1,314 @@
+/* engine.c: a session over the library. Loads the database, the language
+ * table and the emotion the options name; pushes the phonemes of each
+ * utterance and hands every frame to a sink as soon as the session
+ * releases it, so output streams while input is still arriving. */
+#define _POSIX_C_SOURCE 200809L
+#include "cli.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#define DEFAULT_LANG "it"
+#define BATCH_FRAMES 256
+
+/* A loader's status as an exit status: unreadable or malformed data is
+ * bad input, anything else a runtime failure. */
+static int load_exit(int status)
+{
+    return status == EMOLIP_ERR_NOMEM ? CLI_EXIT_FAIL : CLI_EXIT_USAGE;
+}
+
+/* Silence as input formats spell it, for tables that use another symbol. */
+static int is_silence(const char *s)
+{
+    static const char *const spellings[] = {"#", "_", "pau", "sil", "sp",
+                                            "h#", "<sil>", "silence"};
+    for (size_t i = 0; i < sizeof spellings / sizeof spellings[0]; i++)
+        if (cli_strcasecmp(s, spellings[i]) == 0)
+            return 1;
+    return 0;
+}
+
+/* The first symbol the table maps to a pause. */
+static void find_pause(cli_engine *e)
+{
+    int n = emolip_lang_symbol_count(e->lang);
+    for (int i = 0; i < n; i++) {
+        const char *sym = emolip_lang_symbol(e->lang, i);
+        emolip_lookup lk;
+        if (sym && emolip_lang_lookup(e->lang, e->db, sym, &lk) == EMOLIP_OK &&
+            lk.kind == EMOLIP_KIND_PAUSE && lk.source == EMOLIP_SOURCE_TABLE) {
+            snprintf(e->pause, sizeof e->pause, "%s", sym);
+            return;
+        }
+    }
+    e->pause[0] = '\0';
+}
+
+int cli_engine_open(cli_engine *e, const cli_opts *o)
+{
+    memset(e, 0, sizeof *e);
+    char err[1024];
+    int rc = cli_find_db(e->db_path, sizeof e->db_path, o->db);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    int st = emolip_db_load(&e->db, e->db_path, err, sizeof err);
+    if (st != EMOLIP_OK)
+        return cli_error(load_exit(st), "%s", err);
+    rc = cli_find_lang(e->lang_path, sizeof e->lang_path,
+                       o->lang ? o->lang : DEFAULT_LANG);
+    if (rc != CLI_EXIT_OK) {
+        cli_engine_close(e);
+        return rc;
+    }
+    st = emolip_lang_load(&e->lang, e->lang_path, err, sizeof err);
+    if (st != EMOLIP_OK) {
+        cli_engine_close(e);
+        return cli_error(load_exit(st), "%s", err);
+    }
+    find_pause(e);
+    return CLI_EXIT_OK;
+}
+
+void cli_engine_close(cli_engine *e)
+{
+    emolip_lang_free(e->lang);
+    emolip_db_free(e->db);
+    e->lang = NULL;
+    e->db = NULL;
+}
+
+int cli_emotion_open(emolip_emotion **out, const char *spec)
+{
+    *out = NULL;
+    int st;
+    char err[1024];
+    if (!spec || !*spec)
+        spec = "neutral";
+    if (emolip_emotion_id_find(spec) >= 0) {
+        st = emolip_emotion_from_name(out, spec);
+        if (st != EMOLIP_OK)
+            return cli_error(CLI_EXIT_FAIL, "--emotion %s: %s", spec,
+                             emolip_status_str(st));
+        return CLI_EXIT_OK;
+    }
+    char path[1024];
+    int rc = cli_find_emotion(path, sizeof path, spec);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    st = emolip_emotion_load(out, path, err, sizeof err);
+    if (st != EMOLIP_OK)
+        return cli_error(load_exit(st), "%s", err);
+    return CLI_EXIT_OK;
+}
+
+/* ---- runs ---- */
+
+static int set_param(cli_run *r, int param, const char *name, double value)
+{
+    int st = emolip_session_set(r->s, param, value);
+    if (st == EMOLIP_OK)
+        return CLI_EXIT_OK;
+    char num[CLI_NUMBER_MAX];
+    return cli_error(st == EMOLIP_ERR_RANGE ? CLI_EXIT_USAGE : CLI_EXIT_FAIL,
+                     "%s %s: %s", name, cli_fixed(num, value, 4),
+                     *emolip_session_last_error(r->s)
+                         ? emolip_session_last_error(r->s)
+                         : emolip_status_str(st));
+}
+
+static int configure(cli_run *r, const cli_settings *set, int fps)
+{
+    struct {
+        int param;
+        const char *name;
+        double value;
+    } params[] = {
+        {EMOLIP_PARAM_FPS, "--fps", fps},
+        {EMOLIP_PARAM_TENSION, "--tension", set->tension},
+        {EMOLIP_PARAM_ARTICULATION, "--articulation", set->articulation},
+        {EMOLIP_PARAM_RATE, "--rate", set->rate},
+        {EMOLIP_PARAM_COARTICULATION, "--no-coarticulation",
+         set->coarticulation},
+        {EMOLIP_PARAM_CORRELATION, "--no-correlation", set->correlation},
+        {EMOLIP_PARAM_INFO, "info", r->sink.phoneme != NULL},
+        {EMOLIP_PARAM_FAPU_MNS0, "--fapu (MNS0)", set->fapu[0]},
+        {EMOLIP_PARAM_FAPU_MW0, "--fapu (MW0)", set->fapu[1]},
+        {EMOLIP_PARAM_FAPU_ENS0, "--fapu (ENS0)", set->fapu[2]},
+    };
+    size_t n = sizeof params / sizeof params[0];
+    if (!set->has_fapu)
+        n -= 3;
+    for (size_t i = 0; i < n; i++) {
+        int rc = set_param(r, params[i].param, params[i].name, params[i].value);
+        if (rc != CLI_EXIT_OK)
+            return rc;
+    }
+    int rc = cli_emotion_open(&r->emotion, set->emotion);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    int st = emolip_session_set_emotion(r->s, r->emotion);
+    if (st == EMOLIP_ERR_NOT_FOUND)
+        return cli_error(CLI_EXIT_USAGE,
+                         "--emotion %s: the database '%s' lacks an emotion it "
+                         "needs (%s)",
+                         emolip_emotion_name(r->emotion),
+                         emolip_db_name(r->e->db),
+                         emolip_session_last_error(r->s));
+    if (st != EMOLIP_OK)
+        return cli_error(CLI_EXIT_FAIL, "--emotion: %s",
+                         emolip_status_str(st));
+    return CLI_EXIT_OK;
+}
+
+int cli_run_start(cli_run *r, const cli_engine *e, const cli_settings *set,
+                  int fps, cli_sink sink)
+{
+    memset(r, 0, sizeof *r);
+    r->e = e;
+    r->sink = sink;
+    int st = emolip_session_new(&r->s, e->db, e->lang);
+    if (st != EMOLIP_OK)
+        return cli_error(CLI_EXIT_FAIL, "cannot start a session: %s",
+                         emolip_status_str(st));
+    r->batch_cap = BATCH_FRAMES;
+    r->batch = cli_xrealloc(NULL, r->batch_cap * sizeof *r->batch);
+    int rc = configure(r, set, fps);
+    if (rc != CLI_EXIT_OK)
+        cli_run_free(r);
+    return rc;
+}
+
+void cli_run_free(cli_run *r)
+{
+    emolip_session_free(r->s);
+    emolip_emotion_free(r->emotion);
+    free(r->batch);
+    cli_buf_free(&r->warned);
+    r->s = NULL;
+    r->emotion = NULL;
+    r->batch = NULL;
+}
+
+const char *cli_run_emotion_name(const cli_run *r)
+{
+    return r->emotion ? emolip_emotion_name(r->emotion) : "neutral";
+}
+
+static int session_failure(const cli_run *r, int st, const char *what)
+{
+    const char *msg = emolip_session_last_error(r->s);
+    return cli_error(CLI_EXIT_FAIL, "%s: %s", what,
+                     *msg ? msg : emolip_status_str(st));
+}
+
+/* Hands every frame and phoneme the session has released to the sink. */
+static int drain(cli_run *r)
+{
+    for (;;) {
+        size_t n = 0;
+        int st = emolip_session_pull_n(r->s, r->batch, r->batch_cap, &n);
+        if (st == EMOLIP_AGAIN || st == EMOLIP_DONE)
+            break;
+        if (st != EMOLIP_OK)
+            return session_failure(r, st, "pulling frames");
+        int rc = r->sink.frames(r->sink.ctx, r->batch, n);
+        if (rc != CLI_EXIT_OK)
+            return rc;
+    }
+    if (!r->sink.phoneme)
+        return CLI_EXIT_OK;
+    for (;;) {
+        emolip_phoneme_info info;
+        int st = emolip_session_pull_info(r->s, &info);
+        if (st == EMOLIP_AGAIN || st == EMOLIP_DONE)
+            return CLI_EXIT_OK;
+        if (st != EMOLIP_OK)
+            return session_failure(r, st, "pulling phoneme details");
+        int rc = r->sink.phoneme(r->sink.ctx, &info);
+        if (rc != CLI_EXIT_OK)
+            return rc;
+    }
+}
+
+/* The symbol to push: silences the reader added, or spelled the way
+ * another phone set does, become the table's pause. */
+static const char *resolve(const cli_run *r, const char *symbol)
+{
+    const char *pause = r->e->pause[0] ? r->e->pause : "#";
+    if (!*symbol)
+        return pause;
+    if (is_silence(symbol) && r->e->pause[0]) {
+        emolip_lookup lk;
+        if (emolip_lang_lookup(r->e->lang, r->e->db, symbol, &lk) ==
+                EMOLIP_OK &&
+            lk.source == EMOLIP_SOURCE_UNKNOWN)
+            return pause;
+    }
+    return symbol;
+}
+
+static int already_warned(cli_run *r, const char *symbol)
+{
+    for (size_t i = 0; i < r->warned.len; i += strlen(r->warned.data + i) + 1)
+        if (strcmp(r->warned.data + i, symbol) == 0)
+            return 1;
+    cli_buf_add(&r->warned, symbol, strlen(symbol) + 1);
+    return 0;
+}
+
+/* One warning per symbol that fell back to another viseme. */
+static void warn_fallback(cli_run *r, const cli_utt *u, const cli_phone *ph,
+                          const char *symbol)
+{
+    int64_t now = emolip_session_counter(r->s, EMOLIP_COUNT_NEAREST) +
+                  emolip_session_counter(r->s, EMOLIP_COUNT_UNKNOWN);
+    if (now <= r->fallbacks)
+        return;
+    r->fallbacks = now;
+    if (already_warned(r, symbol))
+        return;
+    const char *msg = emolip_session_last_warning(r->s);
+    if (*msg)
+        cli_warning("%s:%d: %s", u->source, ph->line, msg);
+    else
+        cli_warning("%s:%d: '%s' is not in the language table '%s'; using a "
+                    "fallback viseme",
+                    u->source, ph->line, symbol, emolip_lang_name(r->e->lang));
+}
+
+int cli_run_push(cli_run *r, const cli_utt *u)
+{
+    for (size_t i = 0; i < u->n; i++) {
+        const cli_phone *ph = &u->phone[i];
+        const char *symbol = resolve(r, ph->symbol);
+        double seconds = (double)ph->ticks / (double)CLI_TICKS_PER_SECOND;
+        int st = emolip_session_push(r->s, symbol, seconds, EMOLIP_STRESS_AUTO);
+        if (st < 0) {
+            const char *msg = emolip_session_last_error(r->s);
+            int bad_input = st == EMOLIP_ERR_RANGE || st == EMOLIP_ERR_ARG ||
+                            st == EMOLIP_ERR_LIMIT;
+            return cli_error(bad_input ? CLI_EXIT_USAGE : CLI_EXIT_FAIL,
+                             "%s:%d: '%s': %s", u->source, ph->line, symbol,
+                             *msg ? msg : emolip_status_str(st));
+        }
+        warn_fallback(r, u, ph, symbol);
+        int rc = drain(r);
+        if (rc != CLI_EXIT_OK)
+            return rc;
+    }
+    r->utterances++;
+    r->seconds += cli_utt_seconds(u);
+    cli_progress(r->utterances, r->seconds);
+    return CLI_EXIT_OK;
+}
+
+int cli_run_finish(cli_run *r)
+{
+    int st = emolip_session_finish(r->s);
+    if (st < 0)
+        return session_failure(r, st, "finishing the utterance");
+    int rc = drain(r);
+    cli_progress_end();
+    return rc;
+}
