@@ -28,6 +28,7 @@
 #endif
 
 #define BIT(k) (1u << (k))
+#define PLURAL(n) ((n) == 1 ? "" : "s")
 
 /* Parameter lines of every vowel or consonant block: one per parameter. */
 #define BLOCK_LINES EMO_NL
@@ -325,10 +326,13 @@ static int parse_format_line(db_parser *p)
                     "expected the format line 'emolip-db %d', found '%s' (not a "
                     "viseme database?)", EMOLIP_DB_FORMAT_VERSION, r->tok[0]);
     long version;
-    if (r->ntok != 2 || emo_parse_int(r->tok[1], &version) != 0)
+    if (r->ntok != 2)
         return fail(p, EMOLIP_ERR_PARSE,
-                    "'emolip-db': expected one version number, found '%s'",
-                    r->ntok > 1 ? r->tok[1] : "nothing");
+                    "'emolip-db': expected one version number, found %d tokens",
+                    r->ntok - 1);
+    if (emo_parse_int(r->tok[1], &version) != 0)
+        return fail(p, EMOLIP_ERR_PARSE,
+                    "'emolip-db': expected a version number, found '%s'", r->tok[1]);
     if (version < EMOLIP_DB_FORMAT_MIN_COMPATIBLE || version > EMOLIP_DB_FORMAT_VERSION)
         return fail(p, EMOLIP_ERR_VERSION,
                     "unsupported database format version %ld (this library reads "
@@ -525,7 +529,7 @@ static int parse_viseme(db_parser *p)
     if (r->ntok < 3)
         return fail(p, EMOLIP_ERR_PARSE,
                     "'viseme': expected NAME vowel|consonant FEATURES, found %d "
-                    "tokens", r->ntok - 1);
+                    "token%s", r->ntok - 1, PLURAL(r->ntok - 1));
     const char *name = r->tok[1];
     int rc = check_name(p, name, "viseme");
     if (rc)
@@ -634,7 +638,7 @@ static int parse_group(db_parser *p)
     if (r->ntok != 6)
         return fail(p, EMOLIP_ERR_PARSE,
                     "'group': expected NAME MEMBERS PARAMS W_VOWEL W_CONS, found %d "
-                    "tokens", r->ntok - 1);
+                    "token%s", r->ntok - 1, PLURAL(r->ntok - 1));
     const char *name = r->tok[1];
     int rc = check_name(p, name, "group");
     if (rc)
@@ -687,8 +691,8 @@ static int parse_rate(db_parser *p)
         return fail(p, EMOLIP_ERR_PARSE, "'rate' given twice (first at line %d)",
                     p->rate_line);
     if (nvalues < 2 || nvalues % 2 != 0)
-        return fail(p, EMOLIP_ERR_PARSE, "'rate': expected pairs X Y, found %d numbers",
-                    nvalues);
+        return fail(p, EMOLIP_ERR_PARSE, "'rate': expected pairs X Y, found %d number%s",
+                    nvalues, PLURAL(nvalues));
     if (nvalues / 2 > EMO_MAX_RATE_POINTS)
         return fail(p, EMOLIP_ERR_LIMIT, "'rate': %d points, at most %d", nvalues / 2,
                     EMO_MAX_RATE_POINTS);
@@ -717,7 +721,8 @@ static int parse_fap(db_parser *p)
     emo_rules *rules = &p->db->rules;
     if (r->ntok != 5)
         return fail(p, EMOLIP_ERR_PARSE,
-                    "'fap': expected N PARAM COEF UNIT, found %d tokens", r->ntok - 1);
+                    "'fap': expected N PARAM COEF UNIT, found %d token%s", r->ntok - 1,
+                    PLURAL(r->ntok - 1));
     long n;
     if (emo_parse_int(r->tok[1], &n) != 0)
         return fail(p, EMOLIP_ERR_PARSE, "'fap': expected a FAP number, found '%s'",
@@ -817,8 +822,8 @@ static int parse_emotion(db_parser *p)
 {
     emo_lines *r = &p->r;
     if (r->ntok != 2)
-        return fail(p, EMOLIP_ERR_PARSE, "'emotion': expected one NAME, found %d tokens",
-                    r->ntok - 1);
+        return fail(p, EMOLIP_ERR_PARSE, "'emotion': expected one NAME, found %d token%s",
+                    r->ntok - 1, PLURAL(r->ntok - 1));
     int rc = finish_emotion(p);
     if (rc)
         return rc;
@@ -876,7 +881,7 @@ static int parse_vowel_block(db_parser *p)
     if (r->ntok != 4)
         return fail(p, EMOLIP_ERR_PARSE,
                     "'vowel': expected NAME stressed|unstressed DURATION, found %d "
-                    "tokens", r->ntok - 1);
+                    "token%s", r->ntok - 1, PLURAL(r->ntok - 1));
     int v, rc = block_viseme(p, EMOLIP_KIND_VOWEL, &v);
     if (rc)
         return rc;
@@ -904,7 +909,8 @@ static int parse_consonant_block(db_parser *p)
     emo_lines *r = &p->r;
     if (r->ntok != 3)
         return fail(p, EMOLIP_ERR_PARSE,
-                    "'consonant': expected NAME DURATION, found %d tokens", r->ntok - 1);
+                    "'consonant': expected NAME DURATION, found %d token%s",
+                    r->ntok - 1, PLURAL(r->ntok - 1));
     int v, rc = block_viseme(p, EMOLIP_KIND_CONSONANT, &v);
     if (rc)
         return rc;
@@ -927,8 +933,8 @@ static int vowel_targets(db_parser *p, int lip, const char *block)
     emo_lines *r = &p->r;
     const char *param = r->tok[0];
     if (r->ntok != 5)
-        return fail(p, EMOLIP_ERR_PARSE, "%s: %s: expected t1 P1 P2 P3, found %d numbers",
-                    block, param, r->ntok - 1);
+        return fail(p, EMOLIP_ERR_PARSE, "%s: %s: expected t1 P1 P2 P3, found %d number%s",
+                    block, param, r->ntok - 1, PLURAL(r->ntok - 1));
     double t1, value[3];
     int rc = number(p, 1, &R_APEX, &t1, "%s: %s t1", block, param);
     for (int k = 0; k < 3 && rc == 0; k++)

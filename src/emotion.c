@@ -177,10 +177,13 @@ static int parse_format_line(emo_parser *p)
                     "expected the format line 'emolip-emotion %d', found '%s' (not "
                     "an emotion matrix?)", EMOLIP_EMOTION_FORMAT_VERSION, r->tok[0]);
     long version;
-    if (r->ntok != 2 || emo_parse_int(r->tok[1], &version) != 0)
+    if (r->ntok != 2)
         return fail(p, EMOLIP_ERR_PARSE,
-                    "'emolip-emotion': expected one version number, found '%s'",
-                    r->ntok > 1 ? r->tok[1] : "nothing");
+                    "'emolip-emotion': expected one version number, found %d tokens",
+                    r->ntok - 1);
+    if (emo_parse_int(r->tok[1], &version) != 0)
+        return fail(p, EMOLIP_ERR_PARSE,
+                    "'emolip-emotion': expected a version number, found '%s'", r->tok[1]);
     /* one version so far: the oldest readable is the newest */
     if (version != EMOLIP_EMOTION_FORMAT_VERSION)
         return fail(p, EMOLIP_ERR_VERSION,

@@ -191,6 +191,10 @@ int emo_parse_double(const char *s, double *out)
 {
     if (!s || !*s)
         return -1;
+    /* decimal only: strtod would also take hexadecimal, "inf" and "nan" */
+    for (const char *c = s; *c; c++)
+        if (!strchr("0123456789+-.eE", *c))
+            return -1;
     char *end;
     errno = 0;
     double v = strtod(s, &end);

@@ -170,6 +170,7 @@ typedef struct cli_opts {
     const char *lang;       /* --lang */
     cli_settings set;
     int fps;                /* --fps */
+    int fps_given;          /* --fps was on the command line */
     int format;             /* enum cli_out_format */
     const char *output;     /* -o; NULL or "-": standard output */
     const char *name;       /* --name */

@@ -1,4 +1,153 @@
-/* main.c: stub of the emolip command-line program, being written. */
-#include "emolip.h"
-#include <stdio.h>
-int main(void) { printf("emolip %s\n", emolip_version_string()); return 0; }
+/* main.c: the emolip program: finds the command, parses its options, and
+ * answers --help and --version. */
+#define _POSIX_C_SOURCE 200809L
+#include "cli.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct command {
+    const char *name;
+    int id;
+    int (*run)(const cli_opts *o);
+    const char *usage;   /* after "emolip NAME " */
+    const char *summary; /* one line, for the program's help */
+    const char *about;   /* the command's help, before its options */
+} command;
+
+static const command commands[] = {
+    {"say", CLI_CMD_SAY, cli_cmd_say, "[OPTIONS] [TEXT...]",
+     "speak text with Festival and animate the lips",
+     "Turns text into phonemes with durations with Festival, then into lip\n"
+     "animation. TEXT is one utterance; without TEXT (or with '-') every line\n"
+     "of standard input is one utterance, all through one Festival process,\n"
+     "and the frames of all of them form one timeline. The voice follows\n"
+     "--lang (it: lp_diphone, en: kal_diphone) unless --voice names one.\n"},
+    {"synth", CLI_CMD_SYNTH, cli_cmd_synth, "[OPTIONS] FILE...",
+     "animate the lips from phonemes with durations",
+     "Reads phonemes with durations from FILE ('-': standard input) and\n"
+     "writes the lip animation. Several files play one after another. The\n"
+     "input format comes from the extension: .segs or .festival (Festival\n"
+     "segments), .lab (HTK or MOCHA labels), .pho (MBROLA), .TextGrid\n"
+     "(Praat), .tsv (PHONE<TAB>DURATION_MS); or from --in-format.\n"},
+    {"plot", CLI_CMD_PLOT, cli_cmd_plot, "[OPTIONS] FILE -o FILE.svg",
+     "draw the labial parameters over time as SVG",
+     "Draws the seven labial parameters and the lip opening (ULH + LLH) over\n"
+     "time, in millimetres, with the phoneme segmentation, as an SVG image.\n"
+     "--compare EMOTION or --compare-with SETTINGS overlays a second run,\n"
+     "dashed (the paper's Figure 5: --compare joy).\n"},
+    {"info", CLI_CMD_INFO, cli_cmd_info, "[--db PATH] [--lang L]",
+     "show what a database and a language table hold",
+     "Prints the database's name, format version, provenance, emotions,\n"
+     "visemes and contexts, and the data directory in use. With --lang, also\n"
+     "the table: every symbol with the visemes it maps to in the database.\n"},
+    {"check", CLI_CMD_CHECK, cli_cmd_check, "FILE...",
+     "validate databases, language tables and emotion files",
+     "Loads each FILE as the kind of data its first line names (emolip-db,\n"
+     "emolip-lang, emolip-emotion) and prints 'FILE: ok' or the errors.\n"
+     "Exits 0 when every file is valid, 2 otherwise.\n"},
+};
+#define NCOMMANDS (sizeof commands / sizeof commands[0])
+
+static void print_version(void)
+{
+    printf("emolip %s\n", emolip_version_string());
+    printf("database format %d (reads %d to %d), language table format %d, "
+           "emotion format %d\n",
+           emolip_db_format_version_supported(),
+           EMOLIP_DB_FORMAT_MIN_COMPATIBLE, EMOLIP_DB_FORMAT_VERSION,
+           EMOLIP_LANG_FORMAT_VERSION, EMOLIP_EMOTION_FORMAT_VERSION);
+}
+
+static void print_program_help(FILE *f)
+{
+    fputs("Usage: emolip COMMAND [OPTIONS] [ARGS...]\n"
+          "\n"
+          "Expressive, emotional lip movement for talking virtual characters:\n"
+          "phonemes with durations in, MPEG-4 facial animation parameters out\n"
+          "(the Greta lip model of Bevacqua and Pelachaud).\n"
+          "\n"
+          "Commands:\n",
+          f);
+    for (size_t i = 0; i < NCOMMANDS; i++)
+        fprintf(f, "  %-8s%s\n", commands[i].name, commands[i].summary);
+    fputs("\n"
+          "Options:\n"
+          "  -h, --help     show this help and exit\n"
+          "  --version      show the version and exit\n"
+          "\n"
+          "'emolip COMMAND --help' describes a command and its options.\n"
+          "\n"
+          "Examples:\n"
+          "  emolip say --lang it --emotion joy -o mostra.fap mostra\n"
+          "  emolip synth --format csv utterance.TextGrid\n"
+          "  emolip plot --compare joy aba.segs -o aba.svg\n"
+          "\n"
+          "Exit status: 0 success, 1 runtime failure, 2 bad usage or input.\n"
+          "Reference: docs/CLI.md.\n",
+          f);
+}
+
+static void print_command_help(const command *c)
+{
+    printf("Usage: emolip %s %s\n\n%s\nOptions:\n", c->name, c->usage, c->about);
+    cli_print_options(stdout, c->id);
+}
+
+static const command *find_command(const char *name)
+{
+    for (size_t i = 0; i < NCOMMANDS; i++)
+        if (strcmp(commands[i].name, name) == 0)
+            return &commands[i];
+    return NULL;
+}
+
+static int flush_stdout(int status)
+{
+    if (fflush(stdout) != 0 || ferror(stdout))
+        return status == CLI_EXIT_OK ? CLI_EXIT_FAIL : status;
+    return status;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        print_program_help(stderr);
+        return CLI_EXIT_USAGE;
+    }
+    const char *name = argv[1];
+    if (strcmp(name, "--help") == 0 || strcmp(name, "-h") == 0) {
+        print_program_help(stdout);
+        return flush_stdout(CLI_EXIT_OK);
+    }
+    if (strcmp(name, "--version") == 0 || strcmp(name, "-V") == 0) {
+        print_version();
+        return flush_stdout(CLI_EXIT_OK);
+    }
+    if (strcmp(name, "help") == 0) {
+        const command *c = argc > 2 ? find_command(argv[2]) : NULL;
+        if (argc > 2 && !c)
+            return cli_error(CLI_EXIT_USAGE, "no command '%s'", argv[2]);
+        if (c)
+            print_command_help(c);
+        else
+            print_program_help(stdout);
+        return flush_stdout(CLI_EXIT_OK);
+    }
+    const command *c = find_command(name);
+    if (!c) {
+        cli_error(CLI_EXIT_USAGE, "'%s' is not a command", name);
+        fputs("Try 'emolip --help'.\n", stderr);
+        return CLI_EXIT_USAGE;
+    }
+    cli_opts o;
+    int rc = cli_parse_options(&o, c->id, argc - 2, argv + 2);
+    if (rc == CLI_EXIT_OK && o.help) {
+        print_command_help(c);
+        rc = flush_stdout(CLI_EXIT_OK);
+    } else if (rc == CLI_EXIT_OK) {
+        rc = flush_stdout(c->run(&o));
+    }
+    free(o.args);
+    return rc;
+}

@@ -176,6 +176,8 @@ static char *copy(const char *s, size_t n)
  * the test itself. */
 static const char *find(const char *s, const char *anchor, const char *needle)
 {
+    /* a needle may start with '\n' to match at the start of a line; it
+     * names that line */
     const char *from = anchor ? strstr(s, anchor) : s;
     const char *at = from ? strstr(from, needle) : NULL;
     if (!at) {
@@ -183,7 +185,7 @@ static const char *find(const char *s, const char *anchor, const char *needle)
                 anchor ? anchor : "(start)");
         exit(2);
     }
-    return at;
+    return *at == '\n' ? at + 1 : at;
 }
 
 static int line_at(const char *s, const char *at)
@@ -210,8 +212,12 @@ static char *replace(const char *s, const char *anchor, const char *needle,
                      const char *with)
 {
     const char *at = find(s, anchor, needle);
+    size_t n = strlen(needle);
+    if (needle[0] == '\n') { /* find skipped it */
+        at--;
+    }
     text t = {NULL, 0, 0};
-    text_addf(&t, "%.*s%s%s", (int)(at - s), s, with, at + strlen(needle));
+    text_addf(&t, "%.*s%s%s", (int)(at - s), s, with, at + n);
     return t.s;
 }
 
@@ -484,9 +490,11 @@ static void test_format_line(void)
     EXPECT(replace(g, NULL, "emolip-db 1", "emolip-db 0"), EMOLIP_ERR_VERSION, first,
            "version 0 (this library reads 1 to 1)");
     EXPECT(replace(g, NULL, "emolip-db 1", "emolip-db one"), EMOLIP_ERR_PARSE, first,
-           "'emolip-db': expected one version number, found 'one'");
+           "'emolip-db': expected a version number, found 'one'");
     EXPECT(replace(g, NULL, "emolip-db 1", "emolip-db"), EMOLIP_ERR_PARSE, first,
-           "found 'nothing'");
+           "'emolip-db': expected one version number, found 0 tokens");
+    EXPECT(replace(g, NULL, "emolip-db 1", "emolip-db 1 2"), EMOLIP_ERR_PARSE, first,
+           "'emolip-db': expected one version number, found 2 tokens");
     /* the format line must come first */
     EXPECT(replace(g, NULL, "emolip-db 1\nname test", "name test\nemolip-db 1"),
            EMOLIP_ERR_PARSE, first, "found 'name'");
@@ -541,7 +549,7 @@ static void test_structure_errors(void)
     EXPECT(replace(g, NULL, "steepness", "frobnicate 1\nsteepness"), EMOLIP_ERR_PARSE,
            steep, "unknown keyword 'frobnicate'");
     EXPECT(drop_line(g, NULL, "name test"), EMOLIP_ERR_PARSE,
-           line_of(g, NULL, "viseme a"), "missing the 'name' line (found 'viseme'");
+           line_of(g, NULL, "viseme a") - 1, "missing the 'name' line (found 'viseme'");
     EXPECT(replace(g, NULL, "name test", "name test\nname again"), EMOLIP_ERR_PARSE,
            line_of(g, NULL, "name test") + 1, "'name' given twice (first at line 3)");
     EXPECT(replace(g, NULL, "name test", "name two words"), EMOLIP_ERR_PARSE,
@@ -586,8 +594,8 @@ static void test_viseme_errors(void)
     EXPECT(replace(g, NULL, "viseme b consonant", "viseme b semivowel"),
            EMOLIP_ERR_PARSE, vb, "viseme 'b': expected 'vowel' or 'consonant', found "
                                  "'semivowel'");
-    EXPECT(replace(g, NULL, "viseme b consonant", "viseme b"), EMOLIP_ERR_PARSE, vb,
-           "'viseme': expected NAME vowel|consonant FEATURES, found 1 tokens");
+    EXPECT(replace_line(g, NULL, "viseme b ", "viseme b"), EMOLIP_ERR_PARSE, vb,
+           "'viseme': expected NAME vowel|consonant FEATURES, found 1 token");
     EXPECT(replace(g, NULL, "rank=1 ", ""), EMOLIP_ERR_PARSE, va,
            "viseme 'a': missing 'rank=' (a vowel needs height, back, round, rank and "
            "characteristic)");
@@ -737,8 +745,8 @@ static void test_rule_errors(void)
     EXPECT(replace(g, NULL, "fap 4 ULH -1", "fap 4 ULH 101"), EMOLIP_ERR_RANGE, fap,
            "fap 4 ULH COEF: 101 is out of range [-100, 100]");
     EXPECT(replace(g, NULL, "fap 5 LLH", "fap 4 ULH"), EMOLIP_ERR_PARSE, fap + 1,
-           "fap 4 ULH given twice (first at line 33)");
-    CHECK(fap == 33);
+           "fap 4 ULH given twice (first at line 32)");
+    CHECK(fap == 32);
     EXPECT(replace(g, NULL, "fap 4 ULH -1 MNS", "fap 4 ULH -1"), EMOLIP_ERR_PARSE, fap,
            "'fap': expected N PARAM COEF UNIT, found 3 tokens");
     /* the same FAP from another parameter is allowed */
@@ -762,8 +770,8 @@ static void test_emotion_errors(void)
     EXPECT(replace(g, NULL, "emotion joy", "emotion happy"), EMOLIP_ERR_NOT_FOUND, joy,
            "unknown emotion 'happy' (expected neutral, joy,");
     EXPECT(replace(g, NULL, "emotion joy", "emotion neutral"), EMOLIP_ERR_PARSE, joy,
-           "emotion 'neutral' given twice (first at line 39)");
-    CHECK(neutral == 39);
+           "emotion 'neutral' given twice (first at line 37)");
+    CHECK(neutral == 37);
     EXPECT(replace(g, NULL, "emotion joy", "emotion joy please"), EMOLIP_ERR_PARSE, joy,
            "'emotion': expected one NAME, found 2 tokens");
     EXPECT(replace(g, NULL, "emotion neutral", "emotion sadness"), EMOLIP_ERR_PARSE, eof,
@@ -782,11 +790,11 @@ static void test_emotion_errors(void)
     s = make_db(2, EMOLIP_EMOTION_NEUTRAL, V_S, 0);
     s_joy = line_of(s, NULL, "emotion joy");
     EXPECT(s, EMOLIP_ERR_PARSE, s_joy,
-           "emotion 'neutral' (line 39) is incomplete: no consonant 's'");
+           "emotion 'neutral' (line 37) is incomplete: no consonant 's'");
     s = make_db(1, EMOLIP_EMOTION_NEUTRAL, V_I, 1);
     s_eof = line_count(s);
     EXPECT(s, EMOLIP_ERR_PARSE, s_eof,
-           "emotion 'neutral' (line 39) is incomplete: no vowel 'i' stressed");
+           "emotion 'neutral' (line 37) is incomplete: no vowel 'i' stressed");
     /* neutral alone is a complete database */
     s = make_db(1, -1, -1, -1);
     emolip_db *db = load_ok(s, strlen(s), __LINE__);
@@ -892,12 +900,11 @@ static void test_limits(void)
 {
     char *g = good_db();
     int ctx = line_of(g, NULL, "contexts");
-    /* 5 visemes + 59 = 64 is fine; the 65th is not */
-    char *s = insert_lines(g, "contexts", 59, viseme_line);
-    emolip_db *db = load_ok(s, strlen(s), __LINE__);
-    CHECK(db && emolip_db_viseme_count(db) == 64);
-    emolip_db_free(db);
-    free(s);
+    /* 5 visemes + 59 = 64 pass (the load goes on, to find that the emotions
+     * lack the new ones); the 65th does not */
+    EXPECT(insert_lines(g, "contexts", 59, viseme_line), EMOLIP_ERR_PARSE,
+           line_of(g, NULL, "emotion joy") + 59,
+           "emotion 'neutral' (line 96) is incomplete: no consonant 'c0'");
     EXPECT(insert_lines(g, "contexts", 60, viseme_line), EMOLIP_ERR_LIMIT, ctx + 59,
            "viseme 'c59': more than 64 visemes");
     EXPECT(replace(g, NULL, "contexts a i u", "contexts a i u a i u a i u"),

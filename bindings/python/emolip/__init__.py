@@ -1,0 +1,50 @@
+"""emolip: expressive, emotional lip movement for talking virtual characters.
+
+Phonemes with durations go in; frames of labial parameters (mm) and MPEG-4
+facial animation parameters come out::
+
+    import emolip
+
+    frames = emolip.synthesize(
+        [("#", 0.30), ("m", 0.0505), ("a1", 0.1153), ("m", 0.0508),
+         ("m", 0.0479), ("a", 0.0595), ("#", 0.40)],
+        lang="it", emotion="joy")
+    for f in frames:
+        print(f.time, f.lip.opening, f.fap[4])   # FAP 5 at fap[4]
+
+Streaming, with the same settings::
+
+    db, it = emolip.Database(), emolip.Language("it")
+    with emolip.Session(db, it, emotion="joy", tension="strong") as s:
+        s.push("#", 0.30)
+        s.push("m", 0.0505)
+        for f in s:              # the frames that are final already
+            ...
+        s.finish()
+        rest = list(s)
+
+The shared library is found through $EMOLIP_LIBRARY, the source tree's
+build/ directory or the system's library path; the shipped data through
+$EMOLIP_DATA_DIR, the library's install prefix or the source tree.
+"""
+
+from . import readers
+from ._model import Database, Emotion, Language, Lookup, Viseme
+from ._session import (Frame, FrameList, Lips, PhonemeInfo, Session, format_csv, format_fap,
+                       synthesize)
+from ._support import EMOTIONS, LIPS, EmolipError, FallbackWarning, Status, lib
+from .readers import Phoneme
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Database", "Language", "Emotion", "Session", "synthesize",
+    "Frame", "FrameList", "Lips", "PhonemeInfo", "Phoneme", "Lookup", "Viseme",
+    "EmolipError", "FallbackWarning", "Status", "LIPS", "EMOTIONS",
+    "format_csv", "format_fap", "readers", "library_version",
+]
+
+
+def library_version():
+    """The version of the linked library, as a string ("0.1.0")."""
+    return lib().emolip_version_string().decode("ascii")

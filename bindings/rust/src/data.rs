@@ -1,0 +1,564 @@
+//! The loaded, immutable objects: viseme databases, language tables, emotions.
+
+use std::ffi::{c_char, c_int, CStr, CString};
+use std::path::{Path, PathBuf};
+use std::ptr::{self, NonNull};
+
+use crate::error::{buffer_text, check, text, Error, Result};
+use crate::{ffi, EmotionId, Kind, Lip, Source, NEMOTIONS, NLIPS};
+
+const ERRCAP: usize = 1024;
+
+/// A path as a C string.
+pub(crate) fn path_cstring(path: &Path) -> Result<CString> {
+    #[cfg(unix)]
+    let bytes = {
+        use std::os::unix::ffi::OsStrExt;
+        path.as_os_str().as_bytes().to_vec()
+    };
+    #[cfg(not(unix))]
+    let bytes = path
+        .to_str()
+        .ok_or_else(|| Error::arg(format!("path {} is not valid Unicode", path.display())))?
+        .as_bytes()
+        .to_vec();
+    CString::new(bytes).map_err(|_| Error::arg(format!("path {} contains NUL", path.display())))
+}
+
+/// A string as a C string; an error names `what` if it holds a NUL byte.
+pub(crate) fn cstring(s: &str, what: &str) -> Result<CString> {
+    CString::new(s).map_err(|_| Error::arg(format!("{what} {s:?} contains a NUL byte")))
+}
+
+/// Runs a loader `f(out, err, errcap)`; its error text becomes the Error's message.
+fn load<T>(f: impl FnOnce(*mut *mut T, *mut c_char, usize) -> c_int) -> Result<NonNull<T>> {
+    let mut err: [c_char; ERRCAP] = [0; ERRCAP];
+    let mut out: *mut T = ptr::null_mut();
+    let status = f(&mut out, err.as_mut_ptr(), ERRCAP);
+    check(status, || buffer_text(&err))?;
+    NonNull::new(out).ok_or_else(|| Error::new(ffi::EMOLIP_ERR_NOMEM, "the library returned NULL"))
+}
+
+/// A string owned by a handle, borrowed for as long as the handle.
+///
+/// # Safety
+/// `p` is NULL or a NUL-terminated string that lives as long as `'a`.
+unsafe fn borrowed<'a>(p: *const c_char) -> &'a str {
+    if p.is_null() {
+        ""
+    } else {
+        CStr::from_ptr(p).to_str().unwrap_or("")
+    }
+}
+
+/// Directories that may hold the shipped data, in the order they are tried:
+/// `$EMOLIP_DATA_DIR`, the source tree this crate was built from, the usual
+/// install prefixes.
+pub fn data_dirs() -> Vec<PathBuf> {
+    let mut dirs = Vec::new();
+    if let Some(d) = std::env::var_os("EMOLIP_DATA_DIR") {
+        dirs.push(PathBuf::from(d));
+    }
+    if let Some(root) = option_env!("EMOLIP_SOURCE_ROOT") {
+        dirs.push(Path::new(root).join("data"));
+    }
+    dirs.push(PathBuf::from("/usr/local/share/emolip"));
+    dirs.push(PathBuf::from("/usr/share/emolip"));
+    dirs
+}
+
+fn find_data(candidates: &[&Path]) -> Option<PathBuf> {
+    for dir in data_dirs() {
+        for rel in candidates {
+            let p = dir.join(rel);
+            if p.is_file() {
+                return Some(p);
+            }
+        }
+    }
+    None
+}
+
+/// The face's FAPU distances in mm: mouth-nose separation, mouth width and
+/// eye-nose separation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fapu {
+    /// Mouth-nose separation (MNS0), mm.
+    pub mns0: f64,
+    /// Mouth width (MW0), mm.
+    pub mw0: f64,
+    /// Eye-nose separation (ENS0), mm.
+    pub ens0: f64,
+}
+
+/// A viseme of a database.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Viseme<'db> {
+    /// Its number, 0 .. count-1.
+    pub index: usize,
+    /// Its name (`"a"`, `"SS"` ...).
+    pub name: &'db str,
+    /// Vowel or consonant.
+    pub kind: Kind,
+    /// Target points per parameter: 3 for a vowel, 1 for a consonant.
+    pub points: usize,
+}
+
+/// A viseme database: the target points of every viseme for each recorded
+/// emotion, the reference durations and the constants of the model's rules.
+///
+/// Immutable once loaded: it is `Send + Sync`, and any number of sessions on
+/// any threads may borrow one database at once.
+pub struct Database {
+    ptr: NonNull<ffi::emolip_db>,
+}
+
+// SAFETY: the header states that a loaded database is immutable and may be
+// used from any number of threads at once; it has no thread affinity.
+unsafe impl Send for Database {}
+// SAFETY: as above; every function taking `const emolip_db *` is thread-safe.
+unsafe impl Sync for Database {}
+
+impl Database {
+    /// Loads a database file (`.emodb`).
+    pub fn load(path: impl AsRef<Path>) -> Result<Database> {
+        let c = path_cstring(path.as_ref())?;
+        // SAFETY: c is a valid C string; out and err are valid for the call.
+        let ptr = load(|out, err, cap| unsafe { ffi::emolip_db_load(out, c.as_ptr(), err, cap) })?;
+        Ok(Database { ptr })
+    }
+
+    /// Loads a database from its text; errors name it `<memory>`.
+    pub fn from_bytes(data: &[u8]) -> Result<Database> {
+        Database::from_bytes_named(data, "<memory>")
+    }
+
+    /// Loads a database from its text; errors name it `source_name`.
+    pub fn from_bytes_named(data: &[u8], source_name: &str) -> Result<Database> {
+        let name = cstring(source_name, "source name")?;
+        // SAFETY: data is valid for data.len() bytes; the rest as in load.
+        let ptr = load(|out, err, cap| unsafe {
+            ffi::emolip_db_load_mem(out, data.as_ptr().cast(), data.len(), name.as_ptr(), err, cap)
+        })?;
+        Ok(Database { ptr })
+    }
+
+    /// Loads the shipped default database (`default.emodb` in
+    /// `$EMOLIP_DATA_DIR`, the source tree, or `/usr/local/share/emolip`,
+    /// `/usr/share/emolip`).
+    pub fn load_default() -> Result<Database> {
+        match find_data(&[Path::new("default.emodb")]) {
+            Some(p) => Database::load(p),
+            None => Err(Error::new(
+                ffi::EMOLIP_ERR_IO,
+                "cannot find default.emodb: set EMOLIP_DATA_DIR to the directory holding it",
+            )),
+        }
+    }
+
+    pub(crate) fn as_ptr(&self) -> *const ffi::emolip_db {
+        self.ptr.as_ptr()
+    }
+
+    /// The database's name.
+    pub fn name(&self) -> &str {
+        // SAFETY: the string is owned by the database and lives as long as it.
+        unsafe { borrowed(ffi::emolip_db_name(self.as_ptr())) }
+    }
+
+    /// Where the data came from, as text.
+    pub fn provenance(&self) -> &str {
+        // SAFETY: as for name.
+        unsafe { borrowed(ffi::emolip_db_provenance(self.as_ptr())) }
+    }
+
+    /// The version of the file format it was read from.
+    pub fn format_version(&self) -> i32 {
+        // SAFETY: a valid database.
+        unsafe { ffi::emolip_db_format_version(self.as_ptr()) }
+    }
+
+    /// True if the database holds targets for the recorded emotion.
+    pub fn has_emotion(&self, emotion: EmotionId) -> bool {
+        // SAFETY: a valid database.
+        unsafe { ffi::emolip_db_has_emotion(self.as_ptr(), emotion as c_int) == 1 }
+    }
+
+    /// The number of visemes.
+    pub fn viseme_count(&self) -> usize {
+        // SAFETY: a valid database.
+        let n = unsafe { ffi::emolip_db_viseme_count(self.as_ptr()) };
+        n.max(0) as usize
+    }
+
+    /// Viseme number `index`, if there is one.
+    pub fn viseme(&self, index: usize) -> Option<Viseme<'_>> {
+        if index >= self.viseme_count() {
+            return None;
+        }
+        let i = index as c_int;
+        // SAFETY: a valid database and an index in range; the name lives as
+        // long as the database.
+        unsafe {
+            let kind = Kind::from_raw(ffi::emolip_db_viseme_kind(self.as_ptr(), i))?;
+            Some(Viseme {
+                index,
+                name: borrowed(ffi::emolip_db_viseme_name(self.as_ptr(), i)),
+                kind,
+                points: ffi::emolip_db_viseme_points(self.as_ptr(), i).max(0) as usize,
+            })
+        }
+    }
+
+    /// Every viseme, in number order.
+    pub fn visemes(&self) -> impl Iterator<Item = Viseme<'_>> + '_ {
+        (0..self.viseme_count()).filter_map(move |i| self.viseme(i))
+    }
+
+    /// The viseme of a name.
+    pub fn find_viseme(&self, name: &str) -> Option<Viseme<'_>> {
+        let c = CString::new(name).ok()?;
+        // SAFETY: a valid database and C string.
+        let i = unsafe { ffi::emolip_db_viseme_find(self.as_ptr(), c.as_ptr()) };
+        if i < 0 {
+            None
+        } else {
+            self.viseme(i as usize)
+        }
+    }
+
+    /// The vowel visemes of the consonants' recording contexts (/aCa/ ...).
+    pub fn contexts(&self) -> Vec<Viseme<'_>> {
+        // SAFETY: a valid database; context numbers in range.
+        let n = unsafe { ffi::emolip_db_context_count(self.as_ptr()) };
+        (0..n)
+            .filter_map(|c| {
+                let v = unsafe { ffi::emolip_db_context_viseme(self.as_ptr(), c) };
+                usize::try_from(v).ok().and_then(|v| self.viseme(v))
+            })
+            .collect()
+    }
+
+    /// One recorded target point as (time as a fraction of the phoneme's
+    /// duration, value in mm). `slot` is the stress of a vowel (0, 1) or the
+    /// context number of a consonant; `point` 0 is P1, 1 P2, 2 P3.
+    pub fn target(
+        &self,
+        emotion: EmotionId,
+        viseme: usize,
+        slot: usize,
+        lip: Lip,
+        point: usize,
+    ) -> Result<(f64, f64)> {
+        let (mut t, mut v) = (0.0, 0.0);
+        // SAFETY: a valid database; t and v are valid for writes.
+        let status = unsafe {
+            ffi::emolip_db_target(
+                self.as_ptr(),
+                emotion as c_int,
+                int(viseme)?,
+                int(slot)?,
+                lip as c_int,
+                int(point)?,
+                &mut t,
+                &mut v,
+            )
+        };
+        check(status, || {
+            format!("no target: viseme {viseme} slot {slot} {} point {point}", lip.name())
+        })?;
+        Ok((t, v))
+    }
+
+    /// Reference duration in seconds of a viseme in a slot, as recorded.
+    pub fn duration(&self, emotion: EmotionId, viseme: usize, slot: usize) -> Result<f64> {
+        let mut s = 0.0;
+        // SAFETY: a valid database; s is valid for writes.
+        let status = unsafe {
+            ffi::emolip_db_duration(self.as_ptr(), emotion as c_int, int(viseme)?, int(slot)?, &mut s)
+        };
+        check(status, || format!("no duration: viseme {viseme} slot {slot}"))?;
+        Ok(s)
+    }
+
+    /// The face's default FAPU distances.
+    pub fn default_fapu(&self) -> Fapu {
+        let mut f = Fapu { mns0: 0.0, mw0: 0.0, ens0: 0.0 };
+        // SAFETY: a valid database; the fields are valid for writes.
+        unsafe { ffi::emolip_db_default_fapu(self.as_ptr(), &mut f.mns0, &mut f.mw0, &mut f.ens0) };
+        f
+    }
+}
+
+fn int(n: usize) -> Result<c_int> {
+    c_int::try_from(n).map_err(|_| Error::new(ffi::EMOLIP_ERR_RANGE, format!("{n} is too large")))
+}
+
+impl Drop for Database {
+    fn drop(&mut self) {
+        // SAFETY: we own the database; sessions borrowing it have ended
+        // (their lifetime is bounded by this borrow).
+        unsafe { ffi::emolip_db_free(self.ptr.as_ptr()) }
+    }
+}
+
+impl std::fmt::Debug for Database {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Database")
+            .field("name", &self.name())
+            .field("visemes", &self.viseme_count())
+            .finish()
+    }
+}
+
+/// What a language table makes of a symbol for a database.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lookup {
+    /// Pause, vowel or consonant.
+    pub kind: Kind,
+    /// Where the viseme came from: the table, the nearest viseme, or the
+    /// table's default entry for an unknown symbol.
+    pub source: Source,
+    /// Database viseme numbers: none for a pause, else one or two.
+    pub visemes: Vec<usize>,
+    /// The stress the table gives, if it gives one.
+    pub stress: Option<bool>,
+    /// Fraction of the duration given to the first viseme.
+    pub split: f64,
+}
+
+/// A phoneme-to-viseme conversion table for one language or phone set.
+/// Immutable once loaded; `Send + Sync`.
+pub struct Language {
+    ptr: NonNull<ffi::emolip_lang>,
+}
+
+// SAFETY: the header states that loaded language tables are immutable and
+// may be used from any number of threads at once.
+unsafe impl Send for Language {}
+// SAFETY: as above.
+unsafe impl Sync for Language {}
+
+impl Language {
+    /// Loads a table file (`.tsv`, lang_tables/FORMAT.md).
+    pub fn load(path: impl AsRef<Path>) -> Result<Language> {
+        let c = path_cstring(path.as_ref())?;
+        // SAFETY: valid C string and out/err pointers.
+        let ptr = load(|out, err, cap| unsafe { ffi::emolip_lang_load(out, c.as_ptr(), err, cap) })?;
+        Ok(Language { ptr })
+    }
+
+    /// Loads a table from its text; errors name it `<memory>`.
+    pub fn from_bytes(data: &[u8]) -> Result<Language> {
+        Language::from_bytes_named(data, "<memory>")
+    }
+
+    /// Loads a table from its text; errors name it `source_name`.
+    pub fn from_bytes_named(data: &[u8], source_name: &str) -> Result<Language> {
+        let name = cstring(source_name, "source name")?;
+        // SAFETY: data is valid for data.len() bytes.
+        let ptr = load(|out, err, cap| unsafe {
+            ffi::emolip_lang_load_mem(out, data.as_ptr().cast(), data.len(), name.as_ptr(), err, cap)
+        })?;
+        Ok(Language { ptr })
+    }
+
+    /// A shipped table by name: `"it"`, `"en"`, `"fr"` (`lang_tables/NAME.tsv`
+    /// beside the data directories of [`data_dirs`]).
+    pub fn named(name: &str) -> Result<Language> {
+        let valid = !name.is_empty()
+            && name.bytes().all(|b| b.is_ascii_alphanumeric() || b"_.-".contains(&b));
+        if !valid {
+            return Err(Error::arg(format!("{name:?} is not a language table name")));
+        }
+        let file = format!("{name}.tsv");
+        let in_data = Path::new("lang_tables").join(&file);
+        let beside = Path::new("..").join("lang_tables").join(&file);
+        match find_data(&[in_data.as_path(), beside.as_path()]) {
+            Some(p) => Language::load(p),
+            None => Err(Error::new(
+                ffi::EMOLIP_ERR_NOT_FOUND,
+                format!("no shipped language table {name:?}; give a path to a .tsv table"),
+            )),
+        }
+    }
+
+    pub(crate) fn as_ptr(&self) -> *const ffi::emolip_lang {
+        self.ptr.as_ptr()
+    }
+
+    /// The table's name (`"it"`, `"en"` ...).
+    pub fn name(&self) -> &str {
+        // SAFETY: owned by the table, lives as long as it.
+        unsafe { borrowed(ffi::emolip_lang_name(self.as_ptr())) }
+    }
+
+    /// The phone set's description.
+    pub fn phoneset(&self) -> &str {
+        // SAFETY: as for name.
+        unsafe { borrowed(ffi::emolip_lang_phoneset(self.as_ptr())) }
+    }
+
+    /// The symbols the table lists, in file order.
+    pub fn symbols(&self) -> impl Iterator<Item = &str> + '_ {
+        // SAFETY: a valid table; indices in range; strings live as long as it.
+        let n = unsafe { ffi::emolip_lang_symbol_count(self.as_ptr()) }.max(0);
+        (0..n).map(move |i| unsafe { borrowed(ffi::emolip_lang_symbol(self.as_ptr(), i)) })
+    }
+
+    /// What the table makes of `symbol` for database `db`.
+    pub fn lookup(&self, db: &Database, symbol: &str) -> Result<Lookup> {
+        let c = cstring(symbol, "symbol")?;
+        let mut out = ffi::emolip_lookup::default();
+        // SAFETY: valid handles, C string and output struct.
+        let status = unsafe { ffi::emolip_lang_lookup(self.as_ptr(), db.as_ptr(), c.as_ptr(), &mut out) };
+        check(status, || format!("cannot look up {symbol:?}"))?;
+        let n = out.nvisemes.clamp(0, 2) as usize;
+        Ok(Lookup {
+            kind: Kind::from_raw(out.kind).unwrap_or(Kind::Pause),
+            source: Source::from_raw(out.source),
+            visemes: out.viseme[..n].iter().map(|&v| v.max(0) as usize).collect(),
+            stress: if out.stress < 0 { None } else { Some(out.stress != 0) },
+            split: out.split,
+        })
+    }
+}
+
+impl Drop for Language {
+    fn drop(&mut self) {
+        // SAFETY: we own the table; no session borrows it any more.
+        unsafe { ffi::emolip_lang_free(self.ptr.as_ptr()) }
+    }
+}
+
+impl std::fmt::Debug for Language {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Language").field("name", &self.name()).finish()
+    }
+}
+
+/// An emotion: a 7x7 matrix mixing the recorded emotions' targets, rows the
+/// recorded emotions ([`EmotionId`] order), columns the labial parameters
+/// ([`Lip`] order); every column sums to 1. `Send + Sync`.
+pub struct Emotion {
+    ptr: NonNull<ffi::emolip_emotion>,
+}
+
+// SAFETY: the header states that emotions are immutable and shareable.
+unsafe impl Send for Emotion {}
+// SAFETY: as above.
+unsafe impl Sync for Emotion {}
+
+impl Emotion {
+    /// A recorded emotion.
+    pub fn recorded(emotion: EmotionId) -> Result<Emotion> {
+        let mut out = ptr::null_mut();
+        // SAFETY: out is valid for writes.
+        let status = unsafe { ffi::emolip_emotion_recorded(&mut out, emotion as c_int) };
+        check(status, || format!("no recorded emotion {}", emotion.name()))?;
+        NonNull::new(out)
+            .map(|ptr| Emotion { ptr })
+            .ok_or_else(|| Error::new(ffi::EMOLIP_ERR_NOMEM, "the library returned NULL"))
+    }
+
+    /// A new emotion from its matrix, `matrix[recorded emotion][lip]`. Every
+    /// value must be finite and every column must sum to 1.
+    pub fn from_matrix(name: &str, matrix: &[[f64; NLIPS]; NEMOTIONS]) -> Result<Emotion> {
+        let c = cstring(name, "emotion name")?;
+        let flat: Vec<f64> = matrix.iter().flatten().copied().collect();
+        // SAFETY: flat holds 49 doubles; the rest as in load.
+        let ptr = load(|out, err, cap| unsafe {
+            ffi::emolip_emotion_from_matrix(out, c.as_ptr(), flat.as_ptr(), err, cap)
+        })?;
+        Ok(Emotion { ptr })
+    }
+
+    /// The same mixture of recorded emotions for every labial parameter:
+    /// `Emotion::mix("half-joy", &[(EmotionId::Neutral, 0.5), (EmotionId::Joy, 0.5)])`.
+    pub fn mix(name: &str, weights: &[(EmotionId, f64)]) -> Result<Emotion> {
+        let mut m = [[0.0; NLIPS]; NEMOTIONS];
+        for &(e, w) in weights {
+            for v in m[e as usize].iter_mut() {
+                *v += w;
+            }
+        }
+        Emotion::from_matrix(name, &m)
+    }
+
+    /// Loads a matrix file (`.emo`, data/FORMAT.md).
+    pub fn load(path: impl AsRef<Path>) -> Result<Emotion> {
+        let c = path_cstring(path.as_ref())?;
+        // SAFETY: valid C string and out/err pointers.
+        let ptr = load(|out, err, cap| unsafe { ffi::emolip_emotion_load(out, c.as_ptr(), err, cap) })?;
+        Ok(Emotion { ptr })
+    }
+
+    /// Loads a matrix from its text.
+    pub fn from_bytes(data: &[u8]) -> Result<Emotion> {
+        // SAFETY: data is valid for data.len() bytes.
+        let ptr = load(|out, err, cap| unsafe {
+            ffi::emolip_emotion_load_mem(out, data.as_ptr().cast(), data.len(), ptr::null(), err, cap)
+        })?;
+        Ok(Emotion { ptr })
+    }
+
+    /// A recorded emotion by name (`"joy"`), else a shipped matrix
+    /// (`data/emotions/NAME.emo`, e.g. `"light-joy"`), else a matrix file.
+    pub fn named(name: &str) -> Result<Emotion> {
+        if let Ok(id) = name.parse::<EmotionId>() {
+            return Emotion::recorded(id);
+        }
+        if Path::new(name).is_file() {
+            return Emotion::load(name);
+        }
+        let file = Path::new("emotions").join(format!("{name}.emo"));
+        match find_data(&[file.as_path()]) {
+            Some(p) => Emotion::load(p),
+            None => Err(Error::new(
+                ffi::EMOLIP_ERR_NOT_FOUND,
+                format!("no emotion {name:?}: not a recorded emotion, a shipped matrix or a file"),
+            )),
+        }
+    }
+
+    pub(crate) fn as_ptr(&self) -> *const ffi::emolip_emotion {
+        self.ptr.as_ptr()
+    }
+
+    /// The emotion's name.
+    pub fn name(&self) -> &str {
+        // SAFETY: owned by the emotion, lives as long as it.
+        unsafe { borrowed(ffi::emolip_emotion_name(self.as_ptr())) }
+    }
+
+    /// The matrix, `[recorded emotion][lip]`.
+    pub fn matrix(&self) -> [[f64; NLIPS]; NEMOTIONS] {
+        let mut flat = [0.0f64; NLIPS * NEMOTIONS];
+        // SAFETY: flat holds 49 doubles.
+        unsafe { ffi::emolip_emotion_matrix(self.as_ptr(), flat.as_mut_ptr()) };
+        let mut m = [[0.0; NLIPS]; NEMOTIONS];
+        for (r, row) in m.iter_mut().enumerate() {
+            row.copy_from_slice(&flat[r * NLIPS..(r + 1) * NLIPS]);
+        }
+        m
+    }
+}
+
+impl Drop for Emotion {
+    fn drop(&mut self) {
+        // SAFETY: we own it; sessions copy emotions, they do not keep them.
+        unsafe { ffi::emolip_emotion_free(self.ptr.as_ptr()) }
+    }
+}
+
+impl std::fmt::Debug for Emotion {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Emotion").field("name", &self.name()).finish()
+    }
+}
+
+/// Copies a C string owned by a handle (for texts valid only until the next call).
+pub(crate) fn owned(p: *const c_char) -> String {
+    // SAFETY: the library's strings are NUL-terminated and valid for this call.
+    unsafe { text(p) }
+}

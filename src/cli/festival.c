@@ -1,0 +1,762 @@
+/* festival.c: the say command. Festival turns text into phonemes with
+ * durations; the engine turns those into lip movement.
+ *
+ * One "festival --pipe" process serves every utterance: start-up costs more
+ * than a second, one more sentence a few milliseconds. For each line the
+ * program writes one Scheme form and reads back, between markers, the
+ * segments of utt.save.segs, the very text a .segs file holds; the segments
+ * reader of readers.c parses it, so "say" and "synth FILE.segs" meet the
+ * same code. Pitfalls handled (see the project's notes on Festival):
+ * - the text is quoted for Scheme ('"' and '\' escaped, control characters
+ *   dropped) and passed literally, never through a variable;
+ * - Italian voices want ISO-8859-1: UTF-8 text is converted, typographic
+ *   quotes and dashes to their ASCII forms;
+ * - a line with nothing to say crashes some voices: such lines are skipped;
+ * - each form runs under unwind-protect, so a Festival error is reported
+ *   for its line and the process goes on;
+ * - silences ('#' in Italian, 'pau' in English) and geminates (two equal
+ *   segments) go to the engine as Festival writes them: the tables know
+ *   the silence symbols, and a geminate is a held closure.
+ * With --wav, each utterance's audio is saved by Festival and appended to
+ * one WAV file, cut or padded to the utterance's last segment so that the
+ * audio stays in step with the frames across utterances. */
+#define _POSIX_C_SOURCE 200809L
+#include "cli.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#define MARK "@@emolip "
+#define INSTALL_HINT                                                          \
+    "install it with: apt-get install festival festvox-kallpc16k "           \
+    "festvox-italp16k"
+
+/* ---- finding and running Festival ---- */
+
+typedef struct festival {
+    pid_t pid;
+    FILE *in;      /* its standard input */
+    FILE *out;     /* its standard output */
+    FILE *log;     /* its standard error, kept to show with errors */
+    long log_seen; /* how much of the log has been shown */
+    char tmpdir[512];
+} festival;
+
+/* $EMOLIP_FESTIVAL, else "festival" on $PATH (an empty entry is the
+ * current directory). */
+static int find_festival(char *path, size_t cap)
+{
+    const char *env = getenv("EMOLIP_FESTIVAL");
+    if (env && *env) {
+        snprintf(path, cap, "%s", env);
+        return access(path, X_OK) == 0 && cli_is_file(path) ? 0 : -1;
+    }
+    const char *dirs = getenv("PATH");
+    if (!dirs)
+        dirs = "/usr/bin:/bin";
+    for (;;) {
+        size_t n = strcspn(dirs, ":");
+        if (n == 0)
+            snprintf(path, cap, "./festival");
+        else
+            snprintf(path, cap, "%.*s/festival", (int)n, dirs);
+        if (access(path, X_OK) == 0 && cli_is_file(path))
+            return 0;
+        if (dirs[n] == '\0')
+            return -1;
+        dirs += n + 1;
+    }
+}
+
+/* Shows what Festival wrote on its standard error since last time. */
+static void show_log(festival *f)
+{
+    if (!f->log)
+        return;
+    fflush(f->log);
+    long end = ftell(f->log);
+    if (end <= f->log_seen)
+        return;
+    if (fseek(f->log, f->log_seen, SEEK_SET) == 0) {
+        char line[512];
+        while (fgets(line, sizeof line, f->log)) {
+            line[strcspn(line, "\r\n")] = '\0';
+            if (*line)
+                fprintf(stderr, "  festival: %s\n", line);
+        }
+    }
+    f->log_seen = end;
+    fseek(f->log, 0, SEEK_END);
+}
+
+static int spawn(festival *f, const char *path)
+{
+    int to[2], from[2];
+    if (pipe(to) != 0 || pipe(from) != 0)
+        return cli_error(CLI_EXIT_FAIL, "pipe: %s", strerror(errno));
+    /* Festival appends to the log while this program reads it back: with
+     * O_APPEND the shared file offset cannot make one overwrite the other. */
+    f->log = tmpfile();
+    if (f->log)
+        fcntl(fileno(f->log), F_SETFL, O_APPEND);
+    fflush(NULL);
+    f->pid = fork();
+    if (f->pid < 0)
+        return cli_error(CLI_EXIT_FAIL, "fork: %s", strerror(errno));
+    if (f->pid == 0) {
+        dup2(to[0], STDIN_FILENO);
+        dup2(from[1], STDOUT_FILENO);
+        if (f->log)
+            dup2(fileno(f->log), STDERR_FILENO);
+        close(to[0]);
+        close(to[1]);
+        close(from[0]);
+        close(from[1]);
+        execl(path, "festival", "--pipe", (char *)NULL);
+        _exit(127);
+    }
+    close(to[0]);
+    close(from[1]);
+    fcntl(to[1], F_SETFD, FD_CLOEXEC);
+    fcntl(from[0], F_SETFD, FD_CLOEXEC);
+    f->in = fdopen(to[1], "w");
+    f->out = fdopen(from[0], "r");
+    if (!f->in || !f->out)
+        return cli_error(CLI_EXIT_FAIL, "fdopen: %s", strerror(errno));
+    return CLI_EXIT_OK;
+}
+
+/* How Festival ended, for messages. */
+static void describe_exit(festival *f, char *buf, size_t cap)
+{
+    int status = 0;
+    snprintf(buf, cap, "festival stopped");
+    if (f->pid > 0 && waitpid(f->pid, &status, 0) == f->pid) {
+        if (WIFSIGNALED(status))
+            snprintf(buf, cap, "festival died of signal %d", WTERMSIG(status));
+        else if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+            snprintf(buf, cap, "festival could not be started");
+        else if (WIFEXITED(status))
+            snprintf(buf, cap, "festival exited with status %d",
+                     WEXITSTATUS(status));
+        f->pid = -1;
+    }
+}
+
+/* Sends one form and reads Festival's answer up to the closing marker.
+ * Lines between MARK "segs" and the end go to segs (if not NULL). Returns
+ * 1 for "ok", 0 for "error" (a Scheme error: reported by the caller), or
+ * -1 if Festival went away. */
+static int converse(festival *f, const char *form, cli_buf *segs)
+{
+    if (fputs(form, f->in) == EOF || fflush(f->in) != 0)
+        return -1;
+    char line[4096];
+    int in_segs = 0;
+    while (fgets(line, sizeof line, f->out)) {
+        if (strncmp(line, MARK, sizeof MARK - 1) == 0) {
+            const char *word = line + sizeof MARK - 1;
+            if (strncmp(word, "segs", 4) == 0)
+                in_segs = 1;
+            else if (strncmp(word, "ok", 2) == 0)
+                return 1;
+            else if (strncmp(word, "error", 5) == 0)
+                return 0;
+            continue;
+        }
+        if (in_segs && segs)
+            cli_buf_puts(segs, line);
+    }
+    return -1;
+}
+
+static void festival_stop(festival *f)
+{
+    if (f->in)
+        fclose(f->in);
+    if (f->out)
+        fclose(f->out);
+    f->in = f->out = NULL;
+    if (f->pid > 0) {
+        int status;
+        waitpid(f->pid, &status, 0);
+        f->pid = -1;
+    }
+    if (f->log)
+        fclose(f->log);
+    f->log = NULL;
+    if (f->tmpdir[0]) {
+        char path[600];
+        snprintf(path, sizeof path, "%s/utt.wav", f->tmpdir);
+        remove(path);
+        rmdir(f->tmpdir);
+        f->tmpdir[0] = '\0';
+    }
+}
+
+/* Escapes text for a Scheme string literal. */
+static void scheme_string(cli_buf *b, const char *s)
+{
+    cli_buf_puts(b, "\"");
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\') {
+            char esc[2] = {'\\', (char)c};
+            cli_buf_add(b, esc, 2);
+        } else if (c < 0x20 || c == 0x7f) {
+            cli_buf_puts(b, " ");
+        } else {
+            cli_buf_add(b, &c, 1);
+        }
+    }
+    cli_buf_puts(b, "\"");
+}
+
+static int festival_start(festival *f, const char *voice)
+{
+    memset(f, 0, sizeof *f);
+    f->pid = -1;
+    char path[1024];
+    if (find_festival(path, sizeof path) != 0)
+        return cli_error(CLI_EXIT_USAGE, "festival is not installed; %s",
+                         INSTALL_HINT);
+    int rc = spawn(f, path);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    cli_buf form = {0};
+    cli_buf_printf(&form,
+                   "(unwind-protect (begin (voice_%s) (format t \"" MARK
+                   "ok\\n\")) (format t \"" MARK "error\\n\"))(fflush nil)\n",
+                   voice);
+    int ok = converse(f, form.data, NULL);
+    cli_buf_free(&form);
+    if (ok == 1)
+        return CLI_EXIT_OK;
+    if (ok == 0) {
+        rc = cli_error(CLI_EXIT_USAGE, "festival has no voice '%s' (try "
+                       "kal_diphone or lp_diphone)", voice);
+    } else {
+        char why[128];
+        describe_exit(f, why, sizeof why);
+        rc = cli_error(CLI_EXIT_FAIL, "%s before the voice was ready", why);
+    }
+    show_log(f);
+    festival_stop(f);
+    return rc;
+}
+
+/* ---- text ---- */
+
+/* Typographic characters outside Latin-1, in their plain forms. */
+static const char *plain_form(unsigned long c)
+{
+    switch (c) {
+    case 0x2018: case 0x2019: case 0x201A: case 0x201B: case 0x2032:
+        return "'";
+    case 0x201C: case 0x201D: case 0x201E: case 0x2033:
+        return "\"";
+    case 0x2010: case 0x2011: case 0x2012: case 0x2013: case 0x2014:
+    case 0x2212:
+        return "-";
+    case 0x2026:
+        return "...";
+    default:
+        return NULL;
+    }
+}
+
+/* Decodes one UTF-8 sequence; 0 if s does not start a valid one. */
+static size_t utf8_decode(const unsigned char *s, unsigned long *c)
+{
+    if (s[0] < 0x80) {
+        *c = s[0];
+        return 1;
+    }
+    int n = s[0] >= 0xF0 ? 4 : s[0] >= 0xE0 ? 3 : s[0] >= 0xC2 ? 2 : 0;
+    if (n == 0 || s[0] > 0xF4)
+        return 0;
+    unsigned long v = s[0] & (0x7F >> n);
+    for (int i = 1; i < n; i++) {
+        if ((s[i] & 0xC0) != 0x80)
+            return 0;
+        v = v << 6 | (s[i] & 0x3F);
+    }
+    if ((n == 3 && v < 0x800) || (n == 4 && (v < 0x10000 || v > 0x10FFFF)) ||
+        (v >= 0xD800 && v < 0xE000))
+        return 0;
+    *c = v;
+    return (size_t)n;
+}
+
+static int valid_utf8(const char *s)
+{
+    unsigned long c;
+    for (const unsigned char *p = (const unsigned char *)s; *p;) {
+        size_t n = utf8_decode(p, &c);
+        if (!n)
+            return 0;
+        p += n;
+    }
+    return 1;
+}
+
+/* UTF-8 to ISO-8859-1. Text that is not UTF-8 is taken to be Latin-1
+ * already. Returns the number of characters that had no Latin-1 form. */
+static int to_latin1(const char *s, cli_buf *out)
+{
+    if (!valid_utf8(s)) {
+        cli_buf_puts(out, s);
+        return 0;
+    }
+    int lost = 0;
+    unsigned long c;
+    for (const unsigned char *p = (const unsigned char *)s; *p;) {
+        p += utf8_decode(p, &c);
+        const char *plain = plain_form(c);
+        if (c == 0xA0) {
+            cli_buf_puts(out, " ");
+        } else if (c < 0x100) {
+            unsigned char byte = (unsigned char)c;
+            cli_buf_add(out, &byte, 1);
+        } else if (plain) {
+            cli_buf_puts(out, plain);
+        } else {
+            cli_buf_puts(out, " ");
+            lost++;
+        }
+    }
+    return lost;
+}
+
+/* Something a voice can pronounce: a letter or digit (any non-ASCII byte
+ * may be a letter). */
+static int speakable(const char *s)
+{
+    for (const unsigned char *p = (const unsigned char *)s; *p; p++)
+        if ((*p >= '0' && *p <= '9') || (*p >= 'a' && *p <= 'z') ||
+            (*p >= 'A' && *p <= 'Z') || *p >= 0x80)
+            return 1;
+    return 0;
+}
+
+/* ---- WAV ---- */
+
+typedef struct wav_out {
+    FILE *f;
+    const char *path;
+    int started;
+    unsigned channels, rate, bits, block;
+    uint64_t frames; /* sample frames written */
+} wav_out;
+
+static uint32_t get_le(const unsigned char *p, int n)
+{
+    uint32_t v = 0;
+    for (int i = n - 1; i >= 0; i--)
+        v = v << 8 | p[i];
+    return v;
+}
+
+static void put_le(unsigned char *p, uint32_t v, int n)
+{
+    for (int i = 0; i < n; i++, v >>= 8)
+        p[i] = (unsigned char)(v & 0xFF);
+}
+
+static int write_wav_header(wav_out *w, uint32_t data_bytes)
+{
+    unsigned char h[44];
+    memcpy(h, "RIFF", 4);
+    put_le(h + 4, 36 + data_bytes, 4);
+    memcpy(h + 8, "WAVEfmt ", 8);
+    put_le(h + 16, 16, 4);
+    put_le(h + 20, 1, 2); /* PCM */
+    put_le(h + 22, w->channels, 2);
+    put_le(h + 24, w->rate, 4);
+    put_le(h + 28, w->rate * w->block, 4);
+    put_le(h + 32, w->block, 2);
+    put_le(h + 34, w->bits, 2);
+    memcpy(h + 36, "data", 4);
+    put_le(h + 40, data_bytes, 4);
+    return fwrite(h, 1, sizeof h, w->f) == sizeof h ? 0 : -1;
+}
+
+/* Finds the fmt and data chunks of a PCM RIFF file in memory. */
+static int parse_wav(const cli_buf *b, wav_out *fmt, const unsigned char **data,
+                     size_t *len)
+{
+    const unsigned char *p = (const unsigned char *)b->data;
+    size_t n = b->len, pos = 12;
+    int have_fmt = 0;
+    if (n < 12 || memcmp(p, "RIFF", 4) != 0 || memcmp(p + 8, "WAVE", 4) != 0)
+        return -1;
+    while (pos + 8 <= n) {
+        uint32_t size = get_le(p + pos + 4, 4);
+        const unsigned char *body = p + pos + 8;
+        size_t avail = n - pos - 8;
+        if (size > avail)
+            size = (uint32_t)avail;
+        if (memcmp(p + pos, "fmt ", 4) == 0 && size >= 16) {
+            if (get_le(body, 2) != 1)
+                return -1;
+            fmt->channels = get_le(body + 2, 2);
+            fmt->rate = get_le(body + 4, 4);
+            fmt->block = get_le(body + 12, 2);
+            fmt->bits = get_le(body + 14, 2);
+            have_fmt = fmt->block > 0 && fmt->rate > 0;
+        } else if (memcmp(p + pos, "data", 4) == 0 && have_fmt) {
+            *data = body;
+            *len = size - size % fmt->block;
+            return 0;
+        }
+        pos += 8 + size + (size & 1);
+    }
+    return -1;
+}
+
+/* Appends one utterance's audio, cut or padded so that the file ends at
+ * end_seconds, where the frames' timeline is. */
+static int wav_append(wav_out *w, const char *utt_path, double end_seconds)
+{
+    cli_buf b = {0};
+    int rc = cli_read_all(utt_path, &b);
+    if (rc != CLI_EXIT_OK)
+        return CLI_EXIT_FAIL;
+    wav_out fmt = {0};
+    const unsigned char *data = NULL;
+    size_t len = 0;
+    if (parse_wav(&b, &fmt, &data, &len) != 0) {
+        cli_buf_free(&b);
+        return cli_error(CLI_EXIT_FAIL, "festival wrote audio that is not PCM "
+                         "WAV");
+    }
+    if (!w->started) {
+        w->channels = fmt.channels;
+        w->rate = fmt.rate;
+        w->bits = fmt.bits;
+        w->block = fmt.block;
+        w->started = 1;
+        if (write_wav_header(w, 0) != 0)
+            rc = cli_error(CLI_EXIT_FAIL, "%s: write error: %s", w->path,
+                           strerror(errno));
+    } else if (fmt.rate != w->rate || fmt.channels != w->channels ||
+               fmt.block != w->block) {
+        rc = cli_error(CLI_EXIT_FAIL, "festival changed the audio format "
+                       "between utterances");
+    }
+    uint64_t target = (uint64_t)llround(end_seconds * w->rate);
+    uint64_t have = len / w->block;
+    uint64_t take = target > w->frames ? target - w->frames : 0;
+    uint64_t copy = take < have ? take : have;
+    if (rc == CLI_EXIT_OK && copy &&
+        fwrite(data, w->block, copy, w->f) != copy)
+        rc = cli_error(CLI_EXIT_FAIL, "%s: write error: %s", w->path,
+                       strerror(errno));
+    static const unsigned char zero[64];
+    for (uint64_t i = copy; i < take && rc == CLI_EXIT_OK; i++)
+        if (fwrite(zero, 1, w->block, w->f) != w->block)
+            rc = cli_error(CLI_EXIT_FAIL, "%s: write error", w->path);
+    w->frames += take;
+    cli_buf_free(&b);
+    return rc;
+}
+
+static int wav_close(wav_out *w, int status)
+{
+    if (!w->f)
+        return status;
+    if (!w->started) { /* nothing was said: an empty 16 kHz mono file */
+        w->channels = 1;
+        w->rate = 16000;
+        w->bits = 16;
+        w->block = 2;
+        w->started = 1;
+    }
+    uint64_t bytes = w->frames * w->block;
+    if (status == CLI_EXIT_OK) {
+        if (bytes > 0xFFFFFFFFull - 36)
+            status = cli_error(CLI_EXIT_FAIL, "%s: audio longer than a WAV "
+                               "file holds", w->path);
+        else if (fseek(w->f, 0, SEEK_SET) != 0 ||
+                 write_wav_header(w, (uint32_t)bytes) != 0)
+            status = cli_error(CLI_EXIT_FAIL, "%s: %s", w->path,
+                               strerror(errno));
+    }
+    if (fclose(w->f) != 0 && status == CLI_EXIT_OK)
+        status = cli_error(CLI_EXIT_FAIL, "%s: %s", w->path, strerror(errno));
+    w->f = NULL;
+    if (status != CLI_EXIT_OK)
+        remove(w->path);
+    return status;
+}
+
+/* ---- the command ---- */
+
+typedef struct say_state {
+    const cli_opts *o;
+    festival fest;
+    cli_engine e;
+    cli_output out;
+    cli_run run;
+    wav_out wav;
+    int latin1;
+    int bad_lines;
+    int64_t ticks; /* length of the timeline so far */
+} say_state;
+
+static const char *const italian_voices[] = {"lp_diphone", "pc_diphone",
+                                             "lp_mbrola", "pc_mbrola"};
+
+static int voice_is_italian(const char *voice)
+{
+    for (size_t i = 0; i < sizeof italian_voices / sizeof italian_voices[0];
+         i++)
+        if (strcmp(voice, italian_voices[i]) == 0)
+            return 1;
+    return strstr(voice, "ital") != NULL || strncmp(voice, "it_", 3) == 0;
+}
+
+static const char *default_voice(const char *lang)
+{
+    if (strcmp(lang, "it") == 0)
+        return "lp_diphone";
+    if (strcmp(lang, "en") == 0)
+        return "kal_diphone";
+    return NULL;
+}
+
+/* Builds the form that says one line of text. */
+static void say_form(cli_buf *form, const say_state *st, const char *text)
+{
+    cli_buf_puts(form, "(unwind-protect (begin (set! emolip_utt (utt.synth "
+                       "(Utterance Text ");
+    scheme_string(form, text);
+    cli_buf_puts(form, "))) (format t \"" MARK "segs\\n\") "
+                       "(utt.save.segs emolip_utt \"-\")");
+    if (st->o->wav) {
+        char path[600];
+        snprintf(path, sizeof path, "%s/utt.wav", st->fest.tmpdir);
+        cli_buf_puts(form, " (utt.save.wave emolip_utt ");
+        scheme_string(form, path);
+        cli_buf_puts(form, " 'riff)");
+    }
+    cli_buf_puts(form, " (format t \"" MARK "ok\\n\")) (format t \"" MARK
+                       "error\\n\"))(fflush nil)\n");
+}
+
+/* The text as the voice wants it, or NULL-data if there is nothing to
+ * say. */
+static void prepare_text(const say_state *st, const char *source, int line,
+                         const char *raw, cli_buf *text)
+{
+    if (st->latin1) {
+        if (to_latin1(raw, text) > 0)
+            cli_warning("%s:%d: characters that Italian voices cannot say "
+                        "were left out", source, line);
+    } else {
+        cli_buf_puts(text, raw);
+    }
+    if (text->data && !speakable(text->data)) {
+        if (*text->data)
+            cli_warning("%s:%d: nothing to say", source, line);
+        text->len = 0;
+    }
+}
+
+/* Has Festival say the text; its segments land in segs. A line Festival
+ * cannot say is reported and counted, and the run goes on. */
+static int synthesize(say_state *st, const char *source, int line,
+                      const char *text, cli_buf *segs)
+{
+    cli_buf form = {0};
+    say_form(&form, st, text);
+    int ok = converse(&st->fest, form.data, segs);
+    cli_buf_free(&form);
+    if (ok > 0)
+        return CLI_EXIT_OK;
+    if (ok == 0) {
+        cli_error(CLI_EXIT_USAGE, "%s:%d: festival could not say this line",
+                  source, line);
+        show_log(&st->fest);
+        st->bad_lines++;
+        return CLI_EXIT_USAGE;
+    }
+    char why[128];
+    describe_exit(&st->fest, why, sizeof why);
+    cli_error(CLI_EXIT_FAIL, "%s:%d: %s while saying this line", source, line,
+              why);
+    show_log(&st->fest);
+    return CLI_EXIT_FAIL;
+}
+
+/* Runs Festival's segments through the engine, and their audio into the
+ * WAV file. */
+static int animate(say_state *st, const char *source, int line,
+                   const cli_buf *segs)
+{
+    cli_utt u = {0};
+    char name[600];
+    snprintf(name, sizeof name, "%s:%d: festival output", source, line);
+    int rc = cli_parse_phonemes(&u, name, segs->data ? segs->data : "",
+                                segs->len, CLI_IN_SEGS, NULL);
+    if (rc != CLI_EXIT_OK) {
+        cli_utt_free(&u);
+        return CLI_EXIT_FAIL; /* Festival's output, not the user's input */
+    }
+    /* Messages about phonemes point at the line of text. */
+    snprintf(u.source, sizeof u.source, "%s", source);
+    for (size_t i = 0; i < u.n; i++) {
+        u.phone[i].line = line;
+        st->ticks += u.phone[i].ticks;
+    }
+    rc = cli_run_push(&st->run, &u);
+    cli_utt_free(&u);
+    if (rc == CLI_EXIT_OK && st->wav.f) {
+        char path[600];
+        snprintf(path, sizeof path, "%s/utt.wav", st->fest.tmpdir);
+        rc = wav_append(&st->wav, path,
+                        (double)st->ticks / (double)CLI_TICKS_PER_SECOND);
+    }
+    return rc;
+}
+
+/* Says one utterance; line is its line of input (1 for text arguments). */
+static int say_line(say_state *st, const char *source, int line,
+                    const char *raw)
+{
+    cli_buf text = {0}, segs = {0};
+    int rc = CLI_EXIT_OK;
+    prepare_text(st, source, line, raw, &text);
+    if (text.len > 0) {
+        rc = synthesize(st, source, line, text.data, &segs);
+        if (rc == CLI_EXIT_OK)
+            rc = animate(st, source, line, &segs);
+        else if (rc == CLI_EXIT_USAGE)
+            rc = CLI_EXIT_OK; /* reported and counted; go on */
+    }
+    cli_buf_free(&text);
+    cli_buf_free(&segs);
+    return rc;
+}
+
+static int say_stdin(say_state *st)
+{
+    char *line = NULL;
+    size_t cap = 0;
+    ssize_t n;
+    int lineno = 0, rc = CLI_EXIT_OK;
+    while (rc == CLI_EXIT_OK && (n = getline(&line, &cap, stdin)) >= 0) {
+        lineno++;
+        while (n > 0 && (line[n - 1] == '\n' || line[n - 1] == '\r'))
+            line[--n] = '\0';
+        if (memchr(line, '\0', (size_t)n)) {
+            rc = cli_error(CLI_EXIT_USAGE, "<stdin>:%d: NUL byte in the text",
+                           lineno);
+            break;
+        }
+        rc = say_line(st, "<stdin>", lineno, line);
+    }
+    free(line);
+    if (rc == CLI_EXIT_OK && ferror(stdin))
+        rc = cli_error(CLI_EXIT_FAIL, "<stdin>: read error");
+    return rc;
+}
+
+static int say_args(say_state *st)
+{
+    cli_buf text = {0};
+    for (int i = 0; i < st->o->nargs; i++)
+        cli_buf_printf(&text, "%s%s", i ? " " : "", st->o->args[i]);
+    int rc = say_line(st, "<text>", 1, text.data ? text.data : "");
+    cli_buf_free(&text);
+    return rc;
+}
+
+/* The language a voice speaks, when --lang does not say. */
+static const char *lang_of_voice(const char *voice)
+{
+    return voice_is_italian(voice) ? "it" : "en";
+}
+
+static int make_tmpdir(festival *f)
+{
+    const char *base = getenv("TMPDIR");
+    if (!base || !*base)
+        base = "/tmp";
+    snprintf(f->tmpdir, sizeof f->tmpdir, "%s/emolip.XXXXXX", base);
+    if (!mkdtemp(f->tmpdir)) {
+        f->tmpdir[0] = '\0';
+        return cli_error(CLI_EXIT_FAIL, "cannot make a temporary directory "
+                         "in %s: %s", base, strerror(errno));
+    }
+    return CLI_EXIT_OK;
+}
+
+static int say_setup(say_state *st, cli_opts *o)
+{
+    if (!o->lang)
+        o->lang = o->voice ? lang_of_voice(o->voice) : "it";
+    int rc = cli_engine_open(&st->e, o);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    const char *lang = emolip_lang_name(st->e.lang);
+    const char *voice = o->voice ? o->voice : default_voice(lang);
+    if (!voice)
+        return cli_error(CLI_EXIT_USAGE, "no default Festival voice for the "
+                         "language '%s'; name one with --voice", lang);
+    st->latin1 = strcmp(lang, "it") == 0 || voice_is_italian(voice);
+    rc = festival_start(&st->fest, voice);
+    if (rc == CLI_EXIT_OK && o->wav) {
+        rc = make_tmpdir(&st->fest);
+        st->wav.path = o->wav;
+        if (rc == CLI_EXIT_OK && !(st->wav.f = fopen(o->wav, "wb")))
+            rc = cli_error(CLI_EXIT_FAIL, "%s: %s", o->wav, strerror(errno));
+    }
+    if (rc == CLI_EXIT_OK)
+        rc = cli_output_open(&st->out, o, &st->e);
+    if (rc == CLI_EXIT_OK)
+        rc = cli_run_start(&st->run, &st->e, &o->set, o->fps,
+                           cli_output_sink(&st->out));
+    if (rc == CLI_EXIT_OK)
+        rc = cli_output_begin(&st->out, cli_run_emotion_name(&st->run));
+    return rc;
+}
+
+int cli_cmd_say(const cli_opts *given)
+{
+    cli_opts o = *given;
+    say_state st;
+    memset(&st, 0, sizeof st);
+    st.o = &o;
+    st.fest.pid = -1;
+    /* A Festival that dies must not take this program with it. */
+    signal(SIGPIPE, SIG_IGN);
+    int rc = say_setup(&st, &o);
+    if (rc == CLI_EXIT_OK) {
+        int from_stdin = o.nargs == 0 ||
+                         (o.nargs == 1 && strcmp(o.args[0], "-") == 0);
+        rc = from_stdin ? say_stdin(&st) : say_args(&st);
+    }
+    if (rc == CLI_EXIT_OK)
+        rc = cli_run_finish(&st.run);
+    cli_progress_end();
+    if (rc == CLI_EXIT_OK && st.bad_lines)
+        rc = CLI_EXIT_USAGE;
+    /* Output is kept when only some lines failed: it is valid, just
+     * shorter, and the exit status says so. */
+    int keep = rc == CLI_EXIT_OK || (rc == CLI_EXIT_USAGE && st.bad_lines);
+    int out_rc = cli_output_close(&st.out, keep ? CLI_EXIT_OK : rc);
+    int wav_rc = wav_close(&st.wav, keep ? CLI_EXIT_OK : rc);
+    if (rc == CLI_EXIT_OK)
+        rc = out_rc != CLI_EXIT_OK ? out_rc : wav_rc;
+    cli_run_free(&st.run);
+    festival_stop(&st.fest);
+    cli_engine_close(&st.e);
+    return rc;
+}

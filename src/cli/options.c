@@ -1,0 +1,628 @@
+/* options.c: the command-line options. One table holds every option, the
+ * commands that take it and its help text, so the parser and --help never
+ * disagree. Long options take their value as "--opt VALUE" or
+ * "--opt=VALUE"; "-o FILE" and "-oFILE" both work; "--" ends the options;
+ * "-" is an operand (standard input or output). */
+#define _POSIX_C_SOURCE 200809L
+#include "cli.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#define ENGINE (CLI_CMD_SAY | CLI_CMD_SYNTH | CLI_CMD_PLOT)
+#define WRITER (CLI_CMD_SAY | CLI_CMD_SYNTH)
+#define READER (CLI_CMD_SYNTH | CLI_CMD_PLOT)
+#define ALL (ENGINE | CLI_CMD_INFO | CLI_CMD_CHECK)
+
+typedef int (*apply_fn)(cli_opts *o, const char *opt, const char *arg);
+
+typedef struct option {
+    const char *name;   /* long name, without "--" */
+    char letter;        /* short name, or 0 */
+    const char *arg;    /* the value's name in help, NULL for a flag */
+    unsigned commands;
+    apply_fn apply;
+    const char *help;
+} option;
+
+static int bad_value(const char *opt, const char *arg, const char *want)
+{
+    return cli_error(CLI_EXIT_USAGE, "%s: '%s' is not %s", opt, arg, want);
+}
+
+/* -1 .. 1 by name (the three names are -1, 0, 1) or by number. */
+static int parse_level(const char *opt, const char *arg,
+                       const char *const names[3], double *out)
+{
+    for (int i = 0; i < 3; i++)
+        if (cli_strcasecmp(arg, names[i]) == 0) {
+            *out = i - 1;
+            return CLI_EXIT_OK;
+        }
+    double v;
+    if (cli_parse_number(arg, &v) == 0 && v >= -1 && v <= 1) {
+        *out = v;
+        return CLI_EXIT_OK;
+    }
+    char want[128];
+    snprintf(want, sizeof want, "%s, %s, %s or a number from -1 to 1",
+             names[0], names[1], names[2]);
+    return bad_value(opt, arg, want);
+}
+
+static int set_tension(cli_settings *s, const char *opt, const char *arg)
+{
+    static const char *const names[3] = {"light", "normal", "strong"};
+    return parse_level(opt, arg, names, &s->tension);
+}
+
+static int set_articulation(cli_settings *s, const char *opt, const char *arg)
+{
+    static const char *const names[3] = {"hypo", "medium", "hyper"};
+    return parse_level(opt, arg, names, &s->articulation);
+}
+
+static int set_rate(cli_settings *s, const char *opt, const char *arg)
+{
+    double v;
+    if (cli_strcasecmp(arg, "auto") == 0) {
+        s->rate = 0;
+        return CLI_EXIT_OK;
+    }
+    if (cli_parse_number(arg, &v) == 0 && (v == 0 || (v >= 0.1 && v <= 10))) {
+        s->rate = v;
+        return CLI_EXIT_OK;
+    }
+    return bad_value(opt, arg, "auto or a number from 0.1 to 10");
+}
+
+static int set_fapu(cli_settings *s, const char *opt, const char *arg)
+{
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", arg);
+    double v[3];
+    int n = 0;
+    for (char *tok = buf, *next; tok && n <= 3; tok = next) {
+        next = strchr(tok, ',');
+        if (next)
+            *next++ = '\0';
+        if (n == 3 || cli_parse_number(tok, &v[n]) != 0 || v[n] < 1 ||
+            v[n] > 1000)
+            return bad_value(opt, arg, "MNS0,MW0,ENS0: three distances in mm "
+                                       "from 1 to 1000");
+        n++;
+    }
+    if (n != 3)
+        return bad_value(opt, arg, "MNS0,MW0,ENS0: three distances in mm "
+                                   "from 1 to 1000");
+    memcpy(s->fapu, v, sizeof v);
+    s->has_fapu = 1;
+    return CLI_EXIT_OK;
+}
+
+static int set_switch(int *field, const char *opt, const char *arg)
+{
+    if (cli_strcasecmp(arg, "on") == 0 || strcmp(arg, "1") == 0 ||
+        cli_strcasecmp(arg, "yes") == 0)
+        *field = 1;
+    else if (cli_strcasecmp(arg, "off") == 0 || strcmp(arg, "0") == 0 ||
+             cli_strcasecmp(arg, "no") == 0)
+        *field = 0;
+    else
+        return bad_value(opt, arg, "on or off");
+    return CLI_EXIT_OK;
+}
+
+/* ---- option handlers ---- */
+
+static int opt_db(cli_opts *o, const char *opt, const char *arg)
+{
+    (void)opt;
+    o->db = arg;
+    return CLI_EXIT_OK;
+}
+
+static int opt_lang(cli_opts *o, const char *opt, const char *arg)
+{
+    if (!*arg)
+        return bad_value(opt, arg, "a table name or file");
+    o->lang = arg;
+    return CLI_EXIT_OK;
+}
+
+static int opt_emotion(cli_opts *o, const char *opt, const char *arg)
+{
+    if (!*arg)
+        return bad_value(opt, arg, "an emotion name or file");
+    o->set.emotion = arg;
+    return CLI_EXIT_OK;
+}
+
+static int opt_tension(cli_opts *o, const char *opt, const char *arg)
+{
+    return set_tension(&o->set, opt, arg);
+}
+
+static int opt_articulation(cli_opts *o, const char *opt, const char *arg)
+{
+    return set_articulation(&o->set, opt, arg);
+}
+
+static int opt_rate(cli_opts *o, const char *opt, const char *arg)
+{
+    return set_rate(&o->set, opt, arg);
+}
+
+static int opt_fps(cli_opts *o, const char *opt, const char *arg)
+{
+    long long v;
+    if (cli_parse_integer(arg, &v) != 0 || v < 1 || v > 1000)
+        return bad_value(opt, arg, "a whole number of frames per second "
+                                   "from 1 to 1000");
+    o->fps = (int)v;
+    o->fps_given = 1;
+    return CLI_EXIT_OK;
+}
+
+static int opt_fapu(cli_opts *o, const char *opt, const char *arg)
+{
+    return set_fapu(&o->set, opt, arg);
+}
+
+static int opt_no_coarticulation(cli_opts *o, const char *opt, const char *arg)
+{
+    (void)opt, (void)arg;
+    o->set.coarticulation = 0;
+    return CLI_EXIT_OK;
+}
+
+static int opt_no_correlation(cli_opts *o, const char *opt, const char *arg)
+{
+    (void)opt, (void)arg;
+    o->set.correlation = 0;
+    return CLI_EXIT_OK;
+}
+
+static int opt_output(cli_opts *o, const char *opt, const char *arg)
+{
+    if (!*arg)
+        return bad_value(opt, arg, "a file name");
+    o->output = arg;
+    return CLI_EXIT_OK;
+}
+
+static int opt_format(cli_opts *o, const char *opt, const char *arg)
+{
+    static const struct {
+        const char *name;
+        int format;
+    } names[] = {{"fap", CLI_OUT_FAP},
+                 {"csv", CLI_OUT_CSV},
+                 {"json", CLI_OUT_JSON},
+                 {"targets", CLI_OUT_TARGETS}};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (cli_strcasecmp(arg, names[i].name) == 0) {
+            o->format = names[i].format;
+            return CLI_EXIT_OK;
+        }
+    return bad_value(opt, arg, "fap, csv, json or targets");
+}
+
+static int opt_name(cli_opts *o, const char *opt, const char *arg)
+{
+    size_t n = strlen(arg);
+    if (n == 0 || n > 200 || strspn(arg, "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                         "abcdefghijklmnopqrstuvwxyz"
+                                         "0123456789._-") != n)
+        return bad_value(opt, arg, "one token of letters, digits, '.', '_' "
+                                   "and '-' (at most 200)");
+    o->name = arg;
+    return CLI_EXIT_OK;
+}
+
+static int opt_in_format(cli_opts *o, const char *opt, const char *arg)
+{
+    int f = cli_in_format_parse(arg);
+    if (f < 0)
+        return bad_value(opt, arg, "segs, lab, pho, textgrid or tsv");
+    o->in_format = f;
+    return CLI_EXIT_OK;
+}
+
+static int opt_tier(cli_opts *o, const char *opt, const char *arg)
+{
+    (void)opt;
+    o->tier = arg;
+    return CLI_EXIT_OK;
+}
+
+static int opt_voice(cli_opts *o, const char *opt, const char *arg)
+{
+    const char *name = strncmp(arg, "voice_", 6) == 0 ? arg + 6 : arg;
+    size_t n = strlen(name);
+    if (n == 0 || n > 100 ||
+        strspn(name, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                     "0123456789_") != n)
+        return bad_value(opt, arg, "a Festival voice name (letters, digits "
+                                   "and '_', as in kal_diphone)");
+    o->voice = name;
+    return CLI_EXIT_OK;
+}
+
+static int opt_wav(cli_opts *o, const char *opt, const char *arg)
+{
+    if (!*arg || strcmp(arg, "-") == 0)
+        return bad_value(opt, arg, "a file name (the audio cannot go to "
+                                   "standard output)");
+    o->wav = arg;
+    return CLI_EXIT_OK;
+}
+
+static int opt_compare(cli_opts *o, const char *opt, const char *arg)
+{
+    if (!*arg)
+        return bad_value(opt, arg, "an emotion name or file");
+    o->compare_emotion = arg;
+    return CLI_EXIT_OK;
+}
+
+static int opt_compare_with(cli_opts *o, const char *opt, const char *arg)
+{
+    cli_settings probe = o->set;
+    int rc = cli_parse_settings(&probe, arg);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    (void)opt;
+    o->compare_with = arg;
+    return CLI_EXIT_OK;
+}
+
+static int opt_title(cli_opts *o, const char *opt, const char *arg)
+{
+    (void)opt;
+    o->title = arg;
+    return CLI_EXIT_OK;
+}
+
+static int opt_quiet(cli_opts *o, const char *opt, const char *arg)
+{
+    (void)opt, (void)arg;
+    o->quiet = 1;
+    return CLI_EXIT_OK;
+}
+
+static int opt_help(cli_opts *o, const char *opt, const char *arg)
+{
+    (void)opt, (void)arg;
+    o->help = 1;
+    return CLI_EXIT_OK;
+}
+
+static const option options[] = {
+    {"db", 0, "PATH", ENGINE | CLI_CMD_INFO, opt_db,
+     "viseme database (default: the installed default.emodb)"},
+    {"lang", 0, "it|en|fr|PATH", ENGINE | CLI_CMD_INFO, opt_lang,
+     "language table: a name in lang_tables/ or a file (default: it)"},
+    {"emotion", 0, "NAME|FILE", ENGINE, opt_emotion,
+     "a recorded emotion (neutral joy surprise fear anger disgust sadness), "
+     "an emotion in data/emotions (light-joy) or a .emo matrix file"},
+    {"tension", 0, "LEVEL", ENGINE, opt_tension,
+     "light, normal or strong, or a number from -1 to 1 (default: normal)"},
+    {"articulation", 0, "LEVEL", ENGINE, opt_articulation,
+     "hypo, medium or hyper, or a number from -1 to 1 (default: medium)"},
+    {"rate", 0, "auto|VALUE", ENGINE, opt_rate,
+     "speech rate: from the durations, or VALUE (0.1 to 10) times the "
+     "recorded rate (default: auto)"},
+    {"fps", 0, "N", ENGINE, opt_fps, "frames per second, 1 to 1000 (default: 25)"},
+    {"fapu", 0, "MNS0,MW0,ENS0", ENGINE, opt_fapu,
+     "the face's mouth-nose separation, mouth width and eye-nose separation "
+     "in mm (default: the database's)"},
+    {"no-coarticulation", 0, NULL, ENGINE, opt_no_coarticulation,
+     "each phoneme's own targets only (a baseline)"},
+    {"no-correlation", 0, NULL, ENGINE, opt_no_correlation,
+     "leave out the FAP correlation rules"},
+    {"format", 0, "FORMAT", WRITER, opt_format,
+     "fap, csv, json or targets (default: from the -o extension, else fap)"},
+    {"output", 'o', "FILE", ENGINE, opt_output,
+     "write to FILE (default and '-': standard output)"},
+    {"name", 0, "NAME", WRITER, opt_name,
+     "the name in the .fap header (default: the output file's name, else "
+     "emolip)"},
+    {"in-format", 0, "FORMAT", READER, opt_in_format,
+     "input format: segs, lab, pho, textgrid or tsv (default: from the "
+     "extension)"},
+    {"tier", 0, "NAME", READER, opt_tier,
+     "the TextGrid tier of the phones (default: phones, phone or segments, "
+     "else the last interval tier)"},
+    {"voice", 0, "VOICE", CLI_CMD_SAY, opt_voice,
+     "Festival voice (default: lp_diphone for it, kal_diphone for en)"},
+    {"wav", 0, "FILE", CLI_CMD_SAY, opt_wav,
+     "also write the audio, in step with the frames, as a WAV file"},
+    {"compare", 0, "EMOTION", CLI_CMD_PLOT, opt_compare,
+     "overlay a second run with this emotion, dashed"},
+    {"compare-with", 0, "SETTINGS", CLI_CMD_PLOT, opt_compare_with,
+     "overlay a second run with these settings, dashed: key=value,... with "
+     "keys emotion tension articulation rate fapu coarticulation "
+     "correlation"},
+    {"title", 0, "TEXT", CLI_CMD_PLOT, opt_title, "title of the plot"},
+    {"quiet", 'q', NULL, ALL, opt_quiet, "no warnings and no progress line"},
+    {"help", 'h', NULL, ALL, opt_help, "show this help and exit"},
+};
+#define NOPTIONS (sizeof options / sizeof options[0])
+
+const char *cli_command_name(int command)
+{
+    switch (command) {
+    case CLI_CMD_SAY: return "say";
+    case CLI_CMD_SYNTH: return "synth";
+    case CLI_CMD_PLOT: return "plot";
+    case CLI_CMD_INFO: return "info";
+    case CLI_CMD_CHECK: return "check";
+    default: return "?";
+    }
+}
+
+static int usage_error(int command, const char *fmt, const char *what)
+{
+    cli_error(CLI_EXIT_USAGE, fmt, what);
+    fprintf(stderr, "Try 'emolip %s --help'.\n", cli_command_name(command));
+    return CLI_EXIT_USAGE;
+}
+
+static const option *find_long(const char *name, size_t len)
+{
+    for (size_t i = 0; i < NOPTIONS; i++)
+        if (strlen(options[i].name) == len &&
+            strncmp(options[i].name, name, len) == 0)
+            return &options[i];
+    return NULL;
+}
+
+static const option *find_short(char c)
+{
+    for (size_t i = 0; i < NOPTIONS; i++)
+        if (options[i].letter && options[i].letter == c)
+            return &options[i];
+    return NULL;
+}
+
+static void set_defaults(cli_opts *o, int command)
+{
+    memset(o, 0, sizeof *o);
+    o->command = command;
+    o->fps = 25;
+    o->set.coarticulation = 1;
+    o->set.correlation = 1;
+}
+
+/* Applies one option; *i advances past a value taken from argv. */
+static int take(cli_opts *o, const option *opt, const char *shown,
+                const char *inline_value, int argc, char **argv, int *i)
+{
+    if (!(opt->commands & (unsigned)o->command))
+        return usage_error(o->command, "%s: not an option of this command",
+                           shown);
+    const char *value = NULL;
+    if (opt->arg) {
+        if (inline_value) {
+            value = inline_value;
+        } else if (*i + 1 < argc) {
+            value = argv[++*i];
+        } else {
+            char msg[128];
+            snprintf(msg, sizeof msg, "%s needs a value (%s)", shown, opt->arg);
+            return usage_error(o->command, "%s", msg);
+        }
+    } else if (inline_value) {
+        return usage_error(o->command, "%s takes no value", shown);
+    }
+    char label[64];
+    snprintf(label, sizeof label, "%s", shown);
+    int rc = opt->apply(o, label, value);
+    if (rc != CLI_EXIT_OK)
+        fprintf(stderr, "Try 'emolip %s --help'.\n",
+                cli_command_name(o->command));
+    return rc;
+}
+
+static int parse_long(cli_opts *o, int argc, char **argv, int *i)
+{
+    const char *a = argv[*i] + 2;
+    const char *eq = strchr(a, '=');
+    size_t len = eq ? (size_t)(eq - a) : strlen(a);
+    const option *opt = find_long(a, len);
+    char shown[80];
+    snprintf(shown, sizeof shown, "--%.*s", (int)(len < 60 ? len : 60), a);
+    if (!opt)
+        return usage_error(o->command, "unknown option '%s'", shown);
+    return take(o, opt, shown, eq ? eq + 1 : NULL, argc, argv, i);
+}
+
+static int parse_short(cli_opts *o, int argc, char **argv, int *i)
+{
+    for (const char *p = argv[*i] + 1; *p; p++) {
+        const option *opt = find_short(*p);
+        char shown[3] = {'-', *p, '\0'};
+        if (!opt)
+            return usage_error(o->command, "unknown option '%s'", shown);
+        if (opt->arg) /* the rest of the word, or the next word */
+            return take(o, opt, shown, p[1] ? p + 1 : NULL, argc, argv, i);
+        int rc = take(o, opt, shown, NULL, argc, argv, i);
+        if (rc != CLI_EXIT_OK || o->help)
+            return rc;
+    }
+    return CLI_EXIT_OK;
+}
+
+int cli_parse_options(cli_opts *o, int command, int argc, char **argv)
+{
+    set_defaults(o, command);
+    o->args = cli_xrealloc(NULL, (size_t)(argc + 1) * sizeof *o->args);
+    int operands_only = 0;
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        int rc = CLI_EXIT_OK;
+        if (operands_only || a[0] != '-' || strcmp(a, "-") == 0)
+            o->args[o->nargs++] = argv[i];
+        else if (strcmp(a, "--") == 0)
+            operands_only = 1;
+        else if (a[1] == '-')
+            rc = parse_long(o, argc, argv, &i);
+        else
+            rc = parse_short(o, argc, argv, &i);
+        if (rc != CLI_EXIT_OK)
+            return rc;
+        if (o->help)
+            break;
+    }
+    o->args[o->nargs] = NULL;
+    cli_set_quiet(o->quiet);
+    return CLI_EXIT_OK;
+}
+
+/* ---- settings lists (--compare-with) ---- */
+
+static int apply_setting(cli_settings *s, const char *key, const char *value)
+{
+    char opt[80];
+    snprintf(opt, sizeof opt, "--compare-with %s", key);
+    if (strcmp(key, "emotion") == 0) {
+        if (!*value)
+            return bad_value(opt, value, "an emotion name or file");
+        s->emotion = value;
+        return CLI_EXIT_OK;
+    }
+    if (strcmp(key, "tension") == 0)
+        return set_tension(s, opt, value);
+    if (strcmp(key, "articulation") == 0)
+        return set_articulation(s, opt, value);
+    if (strcmp(key, "rate") == 0)
+        return set_rate(s, opt, value);
+    if (strcmp(key, "fapu") == 0)
+        return set_fapu(s, opt, value);
+    if (strcmp(key, "coarticulation") == 0)
+        return set_switch(&s->coarticulation, opt, value);
+    if (strcmp(key, "correlation") == 0)
+        return set_switch(&s->correlation, opt, value);
+    return cli_error(CLI_EXIT_USAGE,
+                     "--compare-with: unknown setting '%s' (known: emotion "
+                     "tension articulation rate fapu coarticulation "
+                     "correlation)",
+                     key);
+}
+
+/* Items are separated by commas or blanks; an item without '=' goes on
+ * with the value before it, so "fapu=30,50,51" keeps its commas. The
+ * strings are kept for the life of the program (emotion names point into
+ * them); a command parses at most two lists. */
+int cli_parse_settings(cli_settings *s, const char *spec)
+{
+    size_t n = strlen(spec);
+    char *copy = cli_xrealloc(NULL, n + 1);
+    memcpy(copy, spec, n + 1);
+    char *piece[64];
+    int npieces = 0, rc = CLI_EXIT_OK;
+    for (char *p = strtok(copy, ", \t"); p && rc == CLI_EXIT_OK;
+         p = strtok(NULL, ", \t")) {
+        if (npieces == 64)
+            rc = cli_error(CLI_EXIT_USAGE, "--compare-with: too many items");
+        else
+            piece[npieces++] = p;
+    }
+    if (rc == CLI_EXIT_OK && npieces == 0)
+        rc = cli_error(CLI_EXIT_USAGE, "--compare-with: no settings given");
+    for (int i = 0; i < npieces && rc == CLI_EXIT_OK;) {
+        char *eq = strchr(piece[i], '=');
+        if (!eq) {
+            rc = cli_error(CLI_EXIT_USAGE,
+                           "--compare-with: '%s' is not key=value", piece[i]);
+            break;
+        }
+        *eq = '\0';
+        const char *key = piece[i++];
+        cli_buf value = {0};
+        cli_buf_puts(&value, eq + 1);
+        for (; i < npieces && !strchr(piece[i], '='); i++)
+            cli_buf_printf(&value, ",%s", piece[i]);
+        rc = apply_setting(s, key, value.data);
+        if (strcmp(key, "emotion") != 0 || rc != CLI_EXIT_OK)
+            cli_buf_free(&value);
+    }
+    free(copy);
+    return rc;
+}
+
+void cli_describe_settings(const cli_settings *s, char *buf, size_t cap)
+{
+    cli_buf b = {0};
+    char num[CLI_NUMBER_MAX];
+    const char *emotion = s->emotion ? cli_basename(s->emotion) : "neutral";
+    cli_buf_puts(&b, emotion);
+    if (s->tension != 0)
+        cli_buf_printf(&b, ", tension %s", s->tension == 1    ? "strong"
+                                           : s->tension == -1 ? "light"
+                                               : cli_fixed(num, s->tension, 2));
+    if (s->articulation != 0)
+        cli_buf_printf(&b, ", articulation %s",
+                       s->articulation == 1    ? "hyper"
+                       : s->articulation == -1 ? "hypo"
+                           : cli_fixed(num, s->articulation, 2));
+    if (s->rate > 0)
+        cli_buf_printf(&b, ", rate %s", cli_fixed(num, s->rate, 2));
+    if (!s->coarticulation)
+        cli_buf_puts(&b, ", no coarticulation");
+    if (!s->correlation)
+        cli_buf_puts(&b, ", no correlation rules");
+    snprintf(buf, cap, "%s", b.data ? b.data : "");
+    cli_buf_free(&b);
+}
+
+/* ---- help ---- */
+
+/* Writes text wrapped to width, each line after the first indented. */
+static void wrap(FILE *f, const char *text, int indent, int width)
+{
+    int col = indent;
+    const char *p = text;
+    while (*p) {
+        size_t word = strcspn(p, " ");
+        if (col > indent && col + 1 + (int)word > width) {
+            fprintf(f, "\n%*s", indent, "");
+            col = indent;
+        } else if (col > indent) {
+            fputc(' ', f);
+            col++;
+        }
+        fwrite(p, 1, word, f);
+        col += (int)word;
+        p += word;
+        while (*p == ' ')
+            p++;
+    }
+    fputc('\n', f);
+}
+
+void cli_print_options(FILE *f, int command)
+{
+    const int indent = 30, width = 79;
+    for (size_t i = 0; i < NOPTIONS; i++) {
+        const option *opt = &options[i];
+        if (!(opt->commands & (unsigned)command))
+            continue;
+        char head[64];
+        if (opt->letter)
+            snprintf(head, sizeof head, "  -%c, --%s%s%s", opt->letter,
+                     opt->name, opt->arg ? " " : "", opt->arg ? opt->arg : "");
+        else
+            snprintf(head, sizeof head, "      --%s%s%s", opt->name,
+                     opt->arg ? " " : "", opt->arg ? opt->arg : "");
+        fputs(head, f);
+        int len = (int)strlen(head);
+        if (len + 2 > indent) {
+            fprintf(f, "\n%*s", indent, "");
+        } else {
+            fprintf(f, "%*s", indent - len, "");
+        }
+        wrap(f, opt->help, indent, width);
+    }
+}

@@ -1,0 +1,512 @@
+/* output.c: the output files of say and synth.
+ *
+ *   fap      ASCII MPEG-4 .fap 2.1 through emolip_format_header/frame. The
+ *            header holds the number of frames, which a stream only knows
+ *            at its end: frames go to a temporary file first, so the count
+ *            is exact even when the output is a pipe.
+ *   csv      the labial parameters through emolip_format_header/frame,
+ *            written as the frames come.
+ *   json     one object: settings, "frames" (FAPs and labial parameters),
+ *            "phonemes" (visemes, contexts, k, final targets). Frames are
+ *            written as they come; phonemes wait in a temporary file.
+ *   targets  TSV, one row per target point of every phoneme.
+ *
+ * A failed run leaves no partial output file behind. */
+#define _POSIX_C_SOURCE 200809L
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- names and formats ---- */
+
+int cli_output_format(const cli_opts *o)
+{
+    if (o->format != CLI_OUT_AUTO)
+        return o->format;
+    const char *p = o->output;
+    if (p && strcmp(p, "-") != 0) {
+        if (cli_has_suffix(p, ".csv"))
+            return CLI_OUT_CSV;
+        if (cli_has_suffix(p, ".json"))
+            return CLI_OUT_JSON;
+        if (cli_has_suffix(p, ".tsv"))
+            return CLI_OUT_TARGETS;
+    }
+    return CLI_OUT_FAP;
+}
+
+static int fap_name_char(char c)
+{
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') ||
+           (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
+}
+
+/* The .fap name: --name as given (checked by the options), else the output
+ * file's name with every other byte replaced by '_', else "emolip". */
+static void fap_name(char *out, size_t cap, const cli_opts *o)
+{
+    const char *src = o->name;
+    if (!src && o->output && strcmp(o->output, "-") != 0)
+        src = cli_basename(o->output);
+    if (!src || !*src)
+        src = "emolip";
+    size_t n = 0;
+    for (; src[n] && n + 1 < cap; n++)
+        out[n] = fap_name_char(src[n]) ? src[n] : '_';
+    out[n] = '\0';
+}
+
+/* ---- writing ---- */
+
+static int write_failed(cli_output *out)
+{
+    if (errno == EPIPE)
+        return CLI_EXIT_FAIL; /* the reader went away: nothing to say */
+    return cli_error(CLI_EXIT_FAIL, "%s: write error: %s",
+                     out->path ? out->path : "<stdout>", strerror(errno));
+}
+
+static int put(cli_output *out, FILE *f, const char *s, size_t n)
+{
+    if (fwrite(s, 1, n, f) != n)
+        return f == out->out ? write_failed(out)
+                             : cli_error(CLI_EXIT_FAIL,
+                                         "temporary file: write error: %s",
+                                         strerror(errno));
+    return CLI_EXIT_OK;
+}
+
+static int put_buf(cli_output *out, FILE *f, cli_buf *b)
+{
+    int rc = b->data ? put(out, f, b->data, b->len) : CLI_EXIT_OK;
+    b->len = 0;
+    return rc;
+}
+
+/* Formats with the library writer, growing the buffer if a frame ever needs
+ * more than the usual few hundred bytes. */
+static int put_formatted(cli_output *out, FILE *f, int format,
+                         const emolip_frame *frame)
+{
+    char stack[2048];
+    char *buf = stack;
+    size_t len = 0;
+    int st = emolip_format_frame(format, frame, buf, sizeof stack, &len);
+    if (st == EMOLIP_ERR_BUFFER) {
+        buf = cli_xrealloc(NULL, len + 1);
+        st = emolip_format_frame(format, frame, buf, len + 1, &len);
+    }
+    int rc = st == EMOLIP_OK
+                 ? put(out, f, buf, len)
+                 : cli_error(CLI_EXIT_FAIL, "frame %lld: %s",
+                             (long long)frame->index, emolip_status_str(st));
+    if (buf != stack)
+        free(buf);
+    return rc;
+}
+
+static void json_string(cli_buf *b, const char *s)
+{
+    cli_buf_puts(b, "\"");
+    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+        if (*p == '"' || *p == '\\')
+            cli_buf_printf(b, "\\%c", *p);
+        else if (*p < 0x20 || *p == 0x7f)
+            cli_buf_printf(b, "\\u%04x", *p);
+        else
+            cli_buf_add(b, p, 1);
+    }
+    cli_buf_puts(b, "\"");
+}
+
+/* A number, or null where it has none (JSON has no NaN). */
+static void json_number(cli_buf *b, double x, int decimals)
+{
+    char num[CLI_NUMBER_MAX];
+    cli_buf_puts(b, isfinite(x) ? cli_fixed(num, x, decimals) : "null");
+}
+
+static const char *kind_name(int kind)
+{
+    switch (kind) {
+    case EMOLIP_KIND_PAUSE: return "pause";
+    case EMOLIP_KIND_VOWEL: return "vowel";
+    case EMOLIP_KIND_CONSONANT: return "consonant";
+    default: return "unknown";
+    }
+}
+
+static const char *source_name(int source)
+{
+    switch (source) {
+    case EMOLIP_SOURCE_TABLE: return "table";
+    case EMOLIP_SOURCE_NEAREST: return "nearest";
+    case EMOLIP_SOURCE_UNKNOWN: return "unknown";
+    default: return "?";
+    }
+}
+
+static const char *viseme_name(const cli_output *out, int v)
+{
+    const char *name = v >= 0 ? emolip_db_viseme_name(out->e->db, v) : NULL;
+    return name ? name : "-";
+}
+
+/* ---- fap ---- */
+
+static int fap_frames(cli_output *out, const emolip_frame *f, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (f[i].index != out->nframes)
+            return cli_error(CLI_EXIT_FAIL, "internal error: frame %lld "
+                             "arrived as frame %lld", (long long)f[i].index,
+                             (long long)out->nframes);
+        int rc = put_formatted(out, out->tmp, EMOLIP_FORMAT_FAP, &f[i]);
+        if (rc != CLI_EXIT_OK)
+            return rc;
+        out->nframes++;
+    }
+    return CLI_EXIT_OK;
+}
+
+static int copy_file(cli_output *out, FILE *from)
+{
+    if (fflush(from) != 0 || fseek(from, 0, SEEK_SET) != 0)
+        return cli_error(CLI_EXIT_FAIL, "temporary file: %s", strerror(errno));
+    char buf[65536];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, from)) > 0) {
+        int rc = put(out, out->out, buf, n);
+        if (rc != CLI_EXIT_OK)
+            return rc;
+    }
+    if (ferror(from))
+        return cli_error(CLI_EXIT_FAIL, "temporary file: read error");
+    return CLI_EXIT_OK;
+}
+
+static int fap_close(cli_output *out)
+{
+    char head[512];
+    size_t len;
+    int st = emolip_format_header(EMOLIP_FORMAT_FAP, out->name, out->o->fps,
+                                  out->nframes, head, sizeof head, &len);
+    if (st != EMOLIP_OK)
+        return cli_error(CLI_EXIT_FAIL, ".fap header: %s",
+                         emolip_status_str(st));
+    int rc = put(out, out->out, head, len);
+    return rc != CLI_EXIT_OK ? rc : copy_file(out, out->tmp);
+}
+
+/* ---- csv ---- */
+
+static int csv_begin(cli_output *out)
+{
+    char head[128];
+    size_t len;
+    int st = emolip_format_header(EMOLIP_FORMAT_CSV, NULL, 0, 0, head,
+                                  sizeof head, &len);
+    if (st != EMOLIP_OK)
+        return cli_error(CLI_EXIT_FAIL, "CSV header: %s", emolip_status_str(st));
+    return put(out, out->out, head, len);
+}
+
+static int csv_frames(cli_output *out, const emolip_frame *f, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        int rc = put_formatted(out, out->out, EMOLIP_FORMAT_CSV, &f[i]);
+        if (rc != CLI_EXIT_OK)
+            return rc;
+        out->nframes++;
+    }
+    return CLI_EXIT_OK;
+}
+
+/* ---- json ---- */
+
+static int json_begin(cli_output *out)
+{
+    const cli_opts *o = out->o;
+    const cli_settings *s = &o->set;
+    cli_buf b = {0};
+    cli_buf_printf(&b, "{\n\"generator\": \"emolip %s\",\n\"fps\": %d,\n",
+                   emolip_version_string(), o->fps);
+    cli_buf_puts(&b, "\"database\": ");
+    json_string(&b, emolip_db_name(out->e->db));
+    cli_buf_puts(&b, ",\n\"language\": ");
+    json_string(&b, emolip_lang_name(out->e->lang));
+    cli_buf_puts(&b, ",\n\"emotion\": ");
+    json_string(&b, out->emotion ? out->emotion : "neutral");
+    cli_buf_puts(&b, ",\n\"tension\": ");
+    json_number(&b, s->tension, 4);
+    cli_buf_puts(&b, ",\n\"articulation\": ");
+    json_number(&b, s->articulation, 4);
+    cli_buf_puts(&b, ",\n\"rate\": ");
+    if (s->rate > 0)
+        json_number(&b, s->rate, 4);
+    else
+        cli_buf_puts(&b, "\"auto\"");
+    cli_buf_printf(&b, ",\n\"coarticulation\": %s,\n\"correlation\": %s,\n",
+                   s->coarticulation ? "true" : "false",
+                   s->correlation ? "true" : "false");
+    cli_buf_puts(&b, "\"frames\": [");
+    return put_buf(out, out->out, &b);
+}
+
+static void json_frame(cli_buf *b, const emolip_frame *f)
+{
+    cli_buf_printf(b, "{\"index\": %lld, \"time\": ", (long long)f->index);
+    json_number(b, f->time, 6);
+    cli_buf_printf(b, ", \"phoneme\": %lld, \"lip\": {", (long long)f->phoneme);
+    for (int p = 0; p < EMOLIP_NLIPS; p++) {
+        cli_buf_printf(b, "%s\"%s\": ", p ? ", " : "", emolip_lip_name(p));
+        json_number(b, f->lip[p], 6);
+    }
+    cli_buf_puts(b, "}, \"fap\": {");
+    int first = 1;
+    for (int i = 0; i < EMOLIP_NFAPS; i++)
+        if (f->mask[i]) {
+            cli_buf_printf(b, "%s\"%d\": %ld", first ? "" : ", ", i + 1,
+                           (long)f->fap[i]);
+            first = 0;
+        }
+    cli_buf_puts(b, "}}");
+}
+
+static int json_frames(cli_output *out, const emolip_frame *f, size_t n)
+{
+    cli_buf b = {0};
+    for (size_t i = 0; i < n; i++) {
+        cli_buf_puts(&b, out->nframes ? ",\n" : "\n");
+        json_frame(&b, &f[i]);
+        out->nframes++;
+    }
+    int rc = put_buf(out, out->out, &b);
+    cli_buf_free(&b);
+    return rc;
+}
+
+static void json_viseme_list(cli_buf *b, const cli_output *out,
+                             const int32_t *v, int n)
+{
+    cli_buf_puts(b, "[");
+    for (int i = 0; i < n; i++) {
+        if (i)
+            cli_buf_puts(b, ", ");
+        if (v[i] < 0)
+            cli_buf_puts(b, "null");
+        else
+            json_string(b, viseme_name(out, v[i]));
+    }
+    cli_buf_puts(b, "]");
+}
+
+static void json_phoneme(cli_buf *b, const cli_output *out,
+                         const emolip_phoneme_info *pi)
+{
+    cli_buf_printf(b, "{\"index\": %lld, \"symbol\": ", (long long)pi->index);
+    json_string(b, pi->symbol);
+    cli_buf_puts(b, ", \"start\": ");
+    json_number(b, pi->start, 6);
+    cli_buf_puts(b, ", \"duration\": ");
+    json_number(b, pi->duration, 6);
+    cli_buf_printf(b, ", \"kind\": \"%s\", \"source\": \"%s\", \"visemes\": ",
+                   kind_name(pi->kind), source_name(pi->source));
+    json_viseme_list(b, out, pi->viseme, pi->nvisemes);
+    cli_buf_printf(b, ", \"stressed\": %s", pi->stressed ? "true" : "false");
+    if (pi->kind == EMOLIP_KIND_CONSONANT) {
+        cli_buf_puts(b, ", \"context\": ");
+        json_viseme_list(b, out, pi->context, 2);
+        cli_buf_puts(b, ", \"k\": {");
+        for (int p = 0; p < EMOLIP_NLIPS; p++) {
+            cli_buf_printf(b, "%s\"%s\": ", p ? ", " : "", emolip_lip_name(p));
+            json_number(b, pi->k[p], 6);
+        }
+        cli_buf_puts(b, "}");
+    }
+    cli_buf_puts(b, ", \"rate_factor\": ");
+    json_number(b, pi->rate_factor, 6);
+    cli_buf_puts(b, ", \"targets\": {");
+    for (int p = 0; p < EMOLIP_NLIPS; p++) {
+        cli_buf_printf(b, "%s\"%s\": [", p ? ", " : "", emolip_lip_name(p));
+        for (int j = 0; j < pi->ntargets && j < EMOLIP_MAX_TARGETS; j++) {
+            cli_buf_puts(b, j ? ", [" : "[");
+            json_number(b, pi->target_time[p][j], 6);
+            cli_buf_puts(b, ", ");
+            json_number(b, pi->target_value[p][j], 6);
+            cli_buf_puts(b, "]");
+        }
+        cli_buf_puts(b, "]");
+    }
+    cli_buf_puts(b, "}}");
+}
+
+static int json_phoneme_out(cli_output *out, const emolip_phoneme_info *pi)
+{
+    cli_buf b = {0};
+    cli_buf_puts(&b, out->nphonemes ? ",\n" : "\n");
+    json_phoneme(&b, out, pi);
+    out->nphonemes++;
+    int rc = put_buf(out, out->tmp, &b);
+    cli_buf_free(&b);
+    return rc;
+}
+
+static int json_close(cli_output *out)
+{
+    int rc = put(out, out->out, "\n],\n\"phonemes\": [", 17);
+    if (rc == CLI_EXIT_OK)
+        rc = copy_file(out, out->tmp);
+    if (rc == CLI_EXIT_OK)
+        rc = put(out, out->out, "\n]\n}\n", 5);
+    return rc;
+}
+
+/* ---- targets ---- */
+
+static const char targets_header[] =
+    "index\tsymbol\tviseme\tparam\tpoint\ttime\tvalue\tk\tcontext\n";
+
+/* With two visemes (a diphthong, an affricate), the first half of the
+ * points belong to the first. */
+static int point_viseme(const emolip_phoneme_info *pi, int j)
+{
+    if (pi->nvisemes <= 0)
+        return -1;
+    if (pi->nvisemes == 1 || pi->ntargets < 2)
+        return pi->viseme[0];
+    return pi->viseme[j < pi->ntargets / 2 ? 0 : 1];
+}
+
+static int targets_phoneme(cli_output *out, const emolip_phoneme_info *pi)
+{
+    cli_buf b = {0};
+    char num[CLI_NUMBER_MAX];
+    char context[2 * EMOLIP_MAX_SYMBOL + 2] = "";
+    if (pi->kind == EMOLIP_KIND_CONSONANT)
+        snprintf(context, sizeof context, "%s,%s",
+                 viseme_name(out, pi->context[0]),
+                 viseme_name(out, pi->context[1]));
+    const char *mark = pi->source != EMOLIP_SOURCE_TABLE ? "*" : "";
+    for (int p = 0; p < EMOLIP_NLIPS; p++)
+        for (int j = 0; j < pi->ntargets && j < EMOLIP_MAX_TARGETS; j++) {
+            cli_buf_printf(&b, "%lld\t%s\t%s%s\t%s\t%d\t", (long long)pi->index,
+                           pi->symbol, viseme_name(out, point_viseme(pi, j)),
+                           mark, emolip_lip_name(p), j);
+            cli_buf_printf(&b, "%s\t", cli_fixed(num, pi->target_time[p][j], 6));
+            cli_buf_printf(&b, "%s\t",
+                           cli_fixed(num, pi->target_value[p][j], 6));
+            if (isfinite(pi->k[p]))
+                cli_buf_puts(&b, cli_fixed(num, pi->k[p], 6));
+            cli_buf_printf(&b, "\t%s\n", context);
+        }
+    out->nphonemes++;
+    int rc = put_buf(out, out->out, &b);
+    cli_buf_free(&b);
+    return rc;
+}
+
+/* ---- the sink ---- */
+
+static int sink_frames(void *ctx, const emolip_frame *f, size_t n)
+{
+    cli_output *out = ctx;
+    switch (out->format) {
+    case CLI_OUT_FAP: return fap_frames(out, f, n);
+    case CLI_OUT_CSV: return csv_frames(out, f, n);
+    case CLI_OUT_JSON: return json_frames(out, f, n);
+    default: out->nframes += (int64_t)n; return CLI_EXIT_OK;
+    }
+}
+
+static int sink_phoneme(void *ctx, const emolip_phoneme_info *pi)
+{
+    cli_output *out = ctx;
+    return out->format == CLI_OUT_JSON ? json_phoneme_out(out, pi)
+                                       : targets_phoneme(out, pi);
+}
+
+cli_sink cli_output_sink(cli_output *out)
+{
+    cli_sink s = {sink_frames, NULL, out};
+    if (cli_output_wants_info(out))
+        s.phoneme = sink_phoneme;
+    return s;
+}
+
+int cli_output_wants_info(const cli_output *out)
+{
+    return out->format == CLI_OUT_JSON || out->format == CLI_OUT_TARGETS;
+}
+
+/* ---- open and close ---- */
+
+int cli_output_open(cli_output *out, const cli_opts *o, const cli_engine *e)
+{
+    memset(out, 0, sizeof *out);
+    out->format = cli_output_format(o);
+    out->e = e;
+    out->o = o;
+    fap_name(out->name, sizeof out->name, o);
+    if (out->format == CLI_OUT_FAP || out->format == CLI_OUT_JSON) {
+        out->tmp = tmpfile();
+        if (!out->tmp)
+            return cli_error(CLI_EXIT_FAIL, "cannot create a temporary file: "
+                             "%s", strerror(errno));
+    }
+    if (o->output && strcmp(o->output, "-") != 0) {
+        out->path = o->output;
+        out->out = fopen(out->path, "wb");
+        if (!out->out) {
+            int rc = cli_error(CLI_EXIT_FAIL, "%s: %s", out->path,
+                               strerror(errno));
+            if (out->tmp)
+                fclose(out->tmp);
+            out->tmp = NULL;
+            return rc;
+        }
+    } else {
+        out->out = stdout;
+    }
+    return CLI_EXIT_OK;
+}
+
+int cli_output_begin(cli_output *out, const char *emotion)
+{
+    out->emotion = emotion;
+    switch (out->format) {
+    case CLI_OUT_CSV: return csv_begin(out);
+    case CLI_OUT_JSON: return json_begin(out);
+    case CLI_OUT_TARGETS:
+        return put(out, out->out, targets_header, sizeof targets_header - 1);
+    default: return CLI_EXIT_OK;
+    }
+}
+
+int cli_output_close(cli_output *out, int status)
+{
+    if (!out->out)
+        return status;
+    if (status == CLI_EXIT_OK) {
+        if (out->format == CLI_OUT_FAP)
+            status = fap_close(out);
+        else if (out->format == CLI_OUT_JSON)
+            status = json_close(out);
+    }
+    if (out->tmp)
+        fclose(out->tmp);
+    out->tmp = NULL;
+    if (fflush(out->out) != 0 && status == CLI_EXIT_OK)
+        status = write_failed(out);
+    if (out->path) {
+        if (fclose(out->out) != 0 && status == CLI_EXIT_OK)
+            status = write_failed(out);
+        if (status != CLI_EXIT_OK)
+            remove(out->path);
+    }
+    out->out = NULL;
+    return status;
+}
