@@ -1043,7 +1043,7 @@ def gen_rust(hdr):
     o.append("//! `python3 tools/gen_bindings.py` after changing the header. The safe API is")
     o.append("//! the crate root; this module mirrors the header one to one, with the C names.")
     o.append("")
-    o.append("#![allow(non_camel_case_types, non_upper_case_globals, dead_code)]")
+    o.append("#![allow(non_camel_case_types, non_upper_case_globals, dead_code, missing_docs)]")
     o.append("")
     if rt.used:
         o.append("use core::ffi::{%s};" % ", ".join(sorted(rt.used)))

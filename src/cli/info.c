@@ -42,10 +42,13 @@ static void print_db(const emolip_db *db, const char *path)
            emolip_db_format_version_supported());
     print_block("provenance", emolip_db_provenance(db));
 
+    const char *sep = "";
     printf("%-12s", "emotions");
     for (int e = 0; e < EMOLIP_NEMOTIONS; e++)
-        if (emolip_db_has_emotion(db, e))
-            printf(" %s", emolip_emotion_id_name(e));
+        if (emolip_db_has_emotion(db, e)) {
+            printf("%s%s", sep, emolip_emotion_id_name(e));
+            sep = " ";
+        }
     putchar('\n');
 
     double mns0, mw0, ens0;
@@ -58,7 +61,7 @@ static void print_db(const emolip_db *db, const char *path)
     printf("%-12s", "contexts");
     for (int i = 0; i < emolip_db_context_count(db); i++) {
         int v = emolip_db_context_viseme(db, i);
-        printf(" %s", v >= 0 ? emolip_db_viseme_name(db, v) : "?");
+        printf("%s%s", i ? " " : "", v >= 0 ? emolip_db_viseme_name(db, v) : "?");
     }
     putchar('\n');
 
@@ -77,6 +80,33 @@ static void print_db(const emolip_db *db, const char *path)
     }
 }
 
+/* One symbol of a table: what it is and what it becomes in db. */
+static void print_symbol(const emolip_lang *lang, const emolip_db *db,
+                         const char *sym)
+{
+    emolip_lookup lk;
+    if (emolip_lang_lookup(lang, db, sym, &lk) != EMOLIP_OK)
+        return;
+    cli_buf line = {0};
+    cli_buf_printf(&line, "  %-8s %-10s ", sym, kind_word(lk.kind));
+    if (lk.nvisemes == 0)
+        cli_buf_puts(&line, "-");
+    else
+        cli_buf_puts(&line, emolip_db_viseme_name(db, lk.viseme[0]));
+    if (lk.nvisemes == 2) {
+        char split[CLI_NUMBER_MAX];
+        cli_buf_printf(&line, "+%s (split %s)",
+                       emolip_db_viseme_name(db, lk.viseme[1]),
+                       cli_fixed(split, lk.split, 2));
+    }
+    if (lk.stress == 1)
+        cli_buf_puts(&line, ", stressed");
+    if (lk.source == EMOLIP_SOURCE_NEAREST)
+        cli_buf_puts(&line, " (not in the database: nearest viseme)");
+    puts(line.data);
+    cli_buf_free(&line);
+}
+
 static void print_lang(const emolip_lang *lang, const emolip_db *db,
                        const char *path)
 {
@@ -87,28 +117,8 @@ static void print_lang(const emolip_lang *lang, const emolip_db *db,
     printf("%-12s%d\n", "symbols", n);
     for (int i = 0; i < n; i++) {
         const char *sym = emolip_lang_symbol(lang, i);
-        emolip_lookup lk;
-        if (!sym || emolip_lang_lookup(lang, db, sym, &lk) != EMOLIP_OK)
-            continue;
-        char vis[2 * EMOLIP_MAX_SYMBOL + 8] = "-";
-        if (lk.nvisemes >= 1)
-            snprintf(vis, sizeof vis, "%s", emolip_db_viseme_name(db, lk.viseme[0]));
-        if (lk.nvisemes == 2) {
-            char split[CLI_NUMBER_MAX];
-            size_t len = strlen(vis);
-            snprintf(vis + len, sizeof vis - len, "+%s",
-                     emolip_db_viseme_name(db, lk.viseme[1]));
-            printf("  %-8s %-10s %-10s split %s%s%s\n", sym, kind_word(lk.kind),
-                   vis, cli_fixed(split, lk.split, 2),
-                   lk.stress == 1 ? ", stressed" : "",
-                   lk.source == EMOLIP_SOURCE_NEAREST ? ", nearest viseme" : "");
-            continue;
-        }
-        printf("  %-8s %-10s %-10s%s%s\n", sym, kind_word(lk.kind), vis,
-               lk.stress == 1 ? " stressed" : "",
-               lk.source == EMOLIP_SOURCE_NEAREST
-                   ? " (not in the database: nearest viseme)"
-                   : "");
+        if (sym)
+            print_symbol(lang, db, sym);
     }
 }
 
@@ -123,7 +133,7 @@ static void print_data_dir(void)
     names.len = 0;
     cli_emotion_dir(dir, sizeof dir);
     cli_list_names(dir, ".emo", &names);
-    printf("%-12s%s\n", "emotion files", names.len ? names.data : "(none)");
+    printf("%-12s%s\n", "matrices", names.len ? names.data : "(none)");
     cli_buf_free(&names);
 }
 

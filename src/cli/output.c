@@ -370,15 +370,18 @@ static int json_close(cli_output *out)
 static const char targets_header[] =
     "index\tsymbol\tviseme\tparam\tpoint\ttime\tvalue\tk\tcontext\n";
 
-/* With two visemes (a diphthong, an affricate), the first half of the
- * points belong to the first. */
-static int point_viseme(const emolip_phoneme_info *pi, int j)
+/* The viseme a target point belongs to. With two visemes (a diphthong, an
+ * affricate) the points of the first come first, as many as the database
+ * gives that viseme. */
+static int point_viseme(const cli_output *out, const emolip_phoneme_info *pi,
+                        int j)
 {
     if (pi->nvisemes <= 0)
         return -1;
-    if (pi->nvisemes == 1 || pi->ntargets < 2)
+    if (pi->nvisemes == 1)
         return pi->viseme[0];
-    return pi->viseme[j < pi->ntargets / 2 ? 0 : 1];
+    int first = emolip_db_viseme_points(out->e->db, pi->viseme[0]);
+    return pi->viseme[j < first ? 0 : 1];
 }
 
 static int targets_phoneme(cli_output *out, const emolip_phoneme_info *pi)
@@ -394,7 +397,7 @@ static int targets_phoneme(cli_output *out, const emolip_phoneme_info *pi)
     for (int p = 0; p < EMOLIP_NLIPS; p++)
         for (int j = 0; j < pi->ntargets && j < EMOLIP_MAX_TARGETS; j++) {
             cli_buf_printf(&b, "%lld\t%s\t%s%s\t%s\t%d\t", (long long)pi->index,
-                           pi->symbol, viseme_name(out, point_viseme(pi, j)),
+                           pi->symbol, viseme_name(out, point_viseme(out, pi, j)),
                            mark, emolip_lip_name(p), j);
             cli_buf_printf(&b, "%s\t", cli_fixed(num, pi->target_time[p][j], 6));
             cli_buf_printf(&b, "%s\t",

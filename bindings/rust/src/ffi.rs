@@ -4,7 +4,7 @@
 //! `python3 tools/gen_bindings.py` after changing the header. The safe API is
 //! the crate root; this module mirrors the header one to one, with the C names.
 
-#![allow(non_camel_case_types, non_upper_case_globals, dead_code)]
+#![allow(non_camel_case_types, non_upper_case_globals, dead_code, missing_docs)]
 
 use core::ffi::{c_char, c_double, c_int};
 
@@ -535,8 +535,10 @@ extern "C" {
     /// db has, gives EMOLIP_SOURCE_TABLE; one whose viseme db lacks gives the
     /// nearest db viseme by the symbol's features (EMOLIP_SOURCE_NEAREST); one
     /// the table does not list gives the table's default entry
-    /// (EMOLIP_SOURCE_UNKNOWN). All three return EMOLIP_OK; errors are for bad
-    /// arguments only.
+    /// (EMOLIP_SOURCE_UNKNOWN). All three return EMOLIP_OK. Errors: ERR_ARG for
+    /// a NULL argument, ERR_NOT_FOUND if db has no viseme at all of the kind the
+    /// symbol needs. out->split is 1 unless there are two visemes; a stress digit
+    /// (strip-stress tables) applies to vowels only.
     pub fn emolip_lang_lookup(
         lang: *const emolip_lang,
         db: *const emolip_db,

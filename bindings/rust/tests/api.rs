@@ -1,0 +1,234 @@
+//! The safe API end to end on the shipped data.
+
+use emolip::{
+    ffi, Database, Emotion, EmotionId, ErrorKind, Frame, Kind, Language, Lip, Param, Session,
+    Source, Stress,
+};
+
+/// "mostra" (Italian), Festival's end times.
+const MOSTRA: [(&str, f64); 8] = [
+    ("#", 0.3000),
+    ("m", 0.3632),
+    ("o1", 0.4614),
+    ("s", 0.5400),
+    ("t", 0.6237),
+    ("r", 0.6606),
+    ("a", 0.7324),
+    ("#", 1.1324),
+];
+
+fn durations(ends: &[(&'static str, f64)]) -> Vec<(&'static str, f64)> {
+    let mut prev = 0.0;
+    ends.iter()
+        .map(|&(s, e)| {
+            let d = e - prev;
+            prev = e;
+            (s, d)
+        })
+        .collect()
+}
+
+fn data() -> (Database, Language) {
+    (Database::load_default().expect("default database"), Language::named("it").expect("it"))
+}
+
+fn assert_send_sync<T: Send + Sync>() {}
+fn assert_send<T: Send>() {}
+
+#[test]
+fn handles_are_send_and_sync() {
+    assert_send_sync::<Database>();
+    assert_send_sync::<Language>();
+    assert_send_sync::<Emotion>();
+    assert_send::<Session<'static>>();
+}
+
+#[test]
+fn struct_sizes_match_the_library() {
+    // SAFETY: plain functions without arguments.
+    unsafe {
+        assert_eq!(ffi::emolip_frame_size(), std::mem::size_of::<ffi::emolip_frame>());
+        assert_eq!(ffi::emolip_phoneme_size(), std::mem::size_of::<ffi::emolip_phoneme>());
+        assert_eq!(ffi::emolip_phoneme_info_size(), std::mem::size_of::<ffi::emolip_phoneme_info>());
+        assert_eq!(ffi::emolip_lookup_size(), std::mem::size_of::<ffi::emolip_lookup>());
+    }
+    assert_eq!(emolip::library_version(), ffi::EMOLIP_VERSION_STRING);
+    assert_eq!(env!("CARGO_PKG_VERSION"), ffi::EMOLIP_VERSION_STRING);
+}
+
+#[test]
+fn database_introspection() {
+    let (db, it) = data();
+    assert!(db.viseme_count() > 10);
+    let a = db.find_viseme("a").expect("viseme a");
+    assert_eq!(a.kind, Kind::Vowel);
+    assert_eq!(a.points, 3);
+    assert_eq!(db.visemes().count(), db.viseme_count());
+    assert!(db.has_emotion(EmotionId::Joy));
+    assert!(!db.contexts().is_empty());
+    let (t, _v) = db.target(EmotionId::Neutral, a.index, 1, Lip::Llh, 0).expect("target");
+    assert!((0.0..=1.0).contains(&t));
+    assert!(db.duration(EmotionId::Neutral, a.index, 1).expect("duration") > 0.0);
+    assert!(db.default_fapu().mw0 > 0.0);
+    assert_eq!(it.name(), "it");
+    assert!(it.symbols().any(|s| s == "a1"));
+    let look = it.lookup(&db, "a1").expect("lookup");
+    assert_eq!(look.kind, Kind::Vowel);
+    assert_eq!(look.source, Source::Table);
+    assert_eq!(look.visemes, vec![a.index]);
+    assert_eq!(it.lookup(&db, "#").expect("pause").kind, Kind::Pause);
+}
+
+#[test]
+fn a_whole_utterance() {
+    let (db, it) = data();
+    let mut s = Session::new(&db, &it).expect("session");
+    let frames = s.synthesize(&durations(&MOSTRA)).expect("frames");
+    // 1.1324 s at 25 fps
+    assert_eq!(frames.len() as u64, s.total_frames().expect("total"));
+    assert!(frames.len() >= 28);
+    for (i, f) in frames.iter().enumerate() {
+        assert_eq!(f.index(), i as u64);
+        assert!((f.time() - i as f64 / 25.0).abs() < 1e-9);
+        assert!(f.lips().iter().all(|v| v.is_finite()));
+    }
+    let open = frames.iter().map(Frame::opening).fold(f64::MIN, f64::max);
+    assert!(open > 1.0, "the mouth opens on o1 and a: {open}");
+    assert!(s.is_done());
+    // A finished session refuses more input, with the library's message.
+    let err = s.push("a", 0.1).expect_err("push after finish");
+    assert_eq!(err.kind(), ErrorKind::State);
+    assert!(!err.to_string().is_empty());
+}
+
+#[test]
+fn streaming_gives_the_same_frames_as_one_block() {
+    let (db, it) = data();
+    let phonemes = durations(&MOSTRA);
+    let mut batch = Session::new(&db, &it).expect("session");
+    let all = batch.synthesize(&phonemes).expect("frames");
+
+    let mut stream = Session::new(&db, &it).expect("session");
+    let mut got = Vec::new();
+    for (sym, d) in &phonemes {
+        stream.push(sym, *d).expect("push");
+        for f in stream.frames() {
+            got.push(f.expect("frame"));
+        }
+    }
+    let before_finish = got.len();
+    stream.finish().expect("finish");
+    got.extend(stream.frames().map(|f| f.expect("frame")));
+    assert!(before_finish > 0, "frames are released before the end");
+    assert_eq!(got.len(), all.len());
+    for (a, b) in got.iter().zip(&all) {
+        assert_eq!(a.as_raw().index, b.as_raw().index);
+        assert_eq!(a.lips(), b.lips());
+        assert_eq!(a.faps(), b.faps());
+        assert_eq!(a.mask(), b.mask());
+    }
+}
+
+#[test]
+fn settings_change_the_frames() {
+    let (db, it) = data();
+    let phonemes = durations(&MOSTRA);
+    let mut neutral = Session::new(&db, &it).expect("session");
+    let a = neutral.synthesize(&phonemes).expect("frames");
+    let mut joy = Session::new(&db, &it).expect("session");
+    joy.set_emotion(&Emotion::recorded(EmotionId::Joy).expect("joy")).expect("emotion");
+    joy.set_tension(1.0).expect("tension").set_fps(50.0).expect("fps");
+    assert_eq!(joy.get(Param::Fps).expect("fps"), 50.0);
+    let b = joy.synthesize(&phonemes).expect("frames");
+    assert!(b.len() > a.len());
+    let err = joy.set_fps(30.0).expect_err("settings are fixed once phonemes are pushed");
+    assert_eq!(err.kind(), ErrorKind::State);
+    joy.reset().expect("reset");
+    assert_eq!(joy.get(Param::Fps).expect("fps"), 50.0, "reset keeps the settings");
+    assert_eq!(joy.set_fps(0.0).expect_err("out of range").kind(), ErrorKind::Range);
+    let err = joy.set(Param::Tension, f64::NAN).expect_err("NaN");
+    assert_eq!(err.kind(), ErrorKind::Range);
+}
+
+#[test]
+fn phoneme_infos() {
+    let (db, it) = data();
+    let mut s = Session::new(&db, &it).expect("session");
+    s.set_info(true).expect("info");
+    s.synthesize(&durations(&MOSTRA)).expect("frames");
+    let infos = s.infos().expect("infos");
+    assert_eq!(infos.len(), MOSTRA.len());
+    let st = &infos[3];
+    assert_eq!(st.symbol, "s");
+    assert_eq!(st.kind, Kind::Consonant);
+    assert!(st.k.is_some(), "a consonant between vowels has k");
+    assert!(!st.fallback());
+    let o = &infos[2];
+    assert_eq!(o.kind, Kind::Vowel);
+    assert!(o.stressed);
+    assert!(o.k.is_none());
+    assert!(o.targets.iter().all(|t| !t.is_empty()));
+}
+
+#[test]
+fn unknown_symbols_fall_back_with_a_warning() {
+    let (db, it) = data();
+    let mut s = Session::new(&db, &it).expect("session");
+    s.push("#", 0.2).expect("push");
+    s.push_with_stress("qq", 0.1, Stress::Yes).expect("unknown symbols are not errors");
+    assert_eq!(s.fallbacks(), 1);
+    assert!(!s.last_warning().is_empty());
+    let err = s.push("a\0b", 0.1).expect_err("NUL");
+    assert_eq!(err.kind(), ErrorKind::InvalidArgument);
+    let err = s.push("a", -1.0).expect_err("negative duration");
+    assert_eq!(err.kind(), ErrorKind::Range);
+}
+
+#[test]
+fn emotions() {
+    let joy = Emotion::named("joy").expect("joy");
+    assert_eq!(joy.name(), "joy");
+    assert_eq!(joy.matrix()[EmotionId::Joy as usize], [1.0; 7]);
+    let half = Emotion::mix("half", &[(EmotionId::Neutral, 0.5), (EmotionId::Joy, 0.5)])
+        .expect("mix");
+    assert_eq!(half.matrix()[0][3], 0.5);
+    let bad = Emotion::from_matrix("bad", &[[1.0; 7]; 7]).expect_err("columns sum to 7");
+    assert_eq!(bad.kind(), ErrorKind::Range);
+    assert!(Emotion::named("light-joy").is_ok(), "a shipped matrix");
+    assert_eq!(Emotion::named("nope").expect_err("none").kind(), ErrorKind::NotFound);
+    assert_eq!("Sadness".parse::<EmotionId>().expect("parse"), EmotionId::Sadness);
+}
+
+#[test]
+fn loader_errors_name_the_file_and_line() {
+    let err = Database::from_bytes_named(b"emolip-db 1\nbogus line\n", "mine.emodb")
+        .expect_err("malformed");
+    assert!(err.status() < 0);
+    assert!(err.message().starts_with("mine.emodb:"), "{err}");
+    let err = Language::load("/nonexistent/x.tsv").expect_err("missing");
+    assert_eq!(err.kind(), ErrorKind::Io);
+    let err = Language::named("xx").expect_err("not shipped");
+    assert_eq!(err.kind(), ErrorKind::NotFound);
+}
+
+#[test]
+fn one_database_many_threads() {
+    let (db, it) = data();
+    let phonemes = durations(&MOSTRA);
+    let reference = Session::new(&db, &it).expect("session").synthesize(&phonemes).expect("frames");
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..4)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut s = Session::new(&db, &it).expect("session");
+                    s.synthesize(&phonemes).expect("frames")
+                })
+            })
+            .collect();
+        for h in handles {
+            let frames = h.join().expect("thread");
+            assert_eq!(frames.len(), reference.len());
+            assert!(frames.iter().zip(&reference).all(|(a, b)| a.lips() == b.lips()));
+        }
+    });
+}
