@@ -116,3 +116,7 @@ if(EMOLIP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+if(EMOLIP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

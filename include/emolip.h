@@ -371,8 +371,9 @@ typedef enum emolip_param {
     EMOLIP_PARAM_COARTICULATION = 9, /* 1 rules on, 0 each phoneme's own
                                         target only (a baseline); 1 */
     EMOLIP_PARAM_CORRELATION = 10, /* 1 correlation rules on, 0 off; 1 */
-    EMOLIP_PARAM_INFO = 11         /* 1 queue a emolip_phoneme_info per
-                                      phoneme for emolip_session_pull_info;
+    EMOLIP_PARAM_INFO = 11         /* 1 queue an emolip_phoneme_info per
+                                      phoneme for emolip_session_pull_info
+                                      (held until pulled: pull as you go);
                                       0 */
 } emolip_param;
 

@@ -15,7 +15,7 @@
  * coefficient is data. */
 #include "internal.h"
 
-#include <math.h>
+#include <string.h>
 
 /* FAP numbers the rules move. */
 static const int outer_upper[3] = {51, 55, 56}; /* + is down */
@@ -34,6 +34,25 @@ void emo_fap_mask(const emo_rules *r, uint8_t mask[EMOLIP_NFAPS])
         mask[rule_faps[i] - 1] = 1;
 }
 
+/* x rounded to the nearest integer, halves away from zero, clamped to
+ * +-(2^31 - 1): what (int32_t)lround(x) gives, to the bit, without the call
+ * into libm (once the most expensive step of a frame). Truncating toward
+ * zero is exact, and so is the fraction x - trunc(x) it drops, so the
+ * comparisons with 0.5 decide exactly as lround does. NaN, which finite lip
+ * values never give, becomes 0 as lround's result did once cast. */
+static int32_t round_half_away(double x)
+{
+    if (!(x > -2147483647.0 && x < 2147483647.0)) /* rare: clamp, or NaN */
+        return x >= 2147483647.0 ? 2147483647 : x <= -2147483647.0 ? -2147483647 : 0;
+    int32_t i = (int32_t)x;
+    double frac = x - (double)i;
+    if (frac >= 0.5)
+        i++;
+    else if (frac <= -0.5)
+        i--;
+    return i;
+}
+
 /* Adds d mm, in MNS units, to three FAPs. */
 static void add3(double *f, const int faps[3], double d, double mns_unit)
 {
@@ -41,12 +60,41 @@ static void add3(double *f, const int faps[3], double d, double mns_unit)
         f[faps[i] - 1] += d * mns_unit;
 }
 
+void emo_fap_plan_init(emo_fap_plan *plan, const emo_rules *r,
+                       const double fapu[3])
+{
+    for (int u = 0; u < 3; u++)
+        plan->unit[u] = 1024.0 / fapu[u];
+    /* Every FAP emo_fap_compute_planned may write: the mapping's, those of
+     * the rules (mask) and the inner lips that rule 1 moves back. FAPs 16
+     * and 17 are only scaled by rule 3, so they move only if mapped. Every
+     * other FAP stays exactly 0 and need not be rounded. */
+    uint8_t moved[EMOLIP_NFAPS];
+    emo_fap_mask(r, moved);
+    for (int i = 0; i < 3; i++) {
+        moved[inner_upper[i] - 1] = 1;
+        moved[inner_lower[i] - 1] = 1;
+    }
+    plan->nmoved = 0;
+    for (int i = 0; i < EMOLIP_NFAPS; i++)
+        if (moved[i])
+            plan->moved[plan->nmoved++] = (uint8_t)i;
+}
+
 void emo_fap_compute(const emo_rules *r, const double fapu[3],
                      const double lip[EMO_NL], double ratio, double tau,
                      int correlation, int32_t fap[EMOLIP_NFAPS])
 {
-    /* FAP units per mm for MNS, MW, ENS */
-    const double unit[3] = {1024.0 / fapu[0], 1024.0 / fapu[1], 1024.0 / fapu[2]};
+    emo_fap_plan plan;
+    emo_fap_plan_init(&plan, r, fapu);
+    emo_fap_compute_planned(&plan, r, lip, ratio, tau, correlation, fap);
+}
+
+void emo_fap_compute_planned(const emo_fap_plan *plan, const emo_rules *r,
+                             const double lip[EMO_NL], double ratio, double tau,
+                             int correlation, int32_t fap[EMOLIP_NFAPS])
+{
+    const double *unit = plan->unit; /* FAP units per mm for MNS, MW, ENS */
     double f[EMOLIP_NFAPS] = {0};
     for (int i = 0; i < r->nfapmap; i++) {
         const emo_fapmap *m = &r->fapmap[i];
@@ -89,12 +137,10 @@ void emo_fap_compute(const emo_rules *r, const double fapu[3],
         add3(f, outer_lower, thin, unit[0]);
     }
 
-    for (int i = 0; i < EMOLIP_NFAPS; i++) {
-        double x = f[i];
-        if (x > 2147483647.0)
-            x = 2147483647.0;
-        if (x < -2147483647.0)
-            x = -2147483647.0;
-        fap[i] = (int32_t)lround(x);
+    /* values are rounded to whole FAP units, as players need */
+    memset(fap, 0, EMOLIP_NFAPS * sizeof *fap);
+    for (int j = 0; j < plan->nmoved; j++) {
+        int i = plan->moved[j];
+        fap[i] = round_half_away(f[i]);
     }
 }

@@ -363,5 +363,18 @@ void emo_fap_mask(const emo_rules *r, uint8_t mask[EMOLIP_NFAPS]);
 void emo_fap_compute(const emo_rules *r, const double fapu[3],
                      const double lip[EMO_NL], double ratio, double tau,
                      int correlation, int32_t fap[EMOLIP_NFAPS]);
+/* What emo_fap_compute works out from the rules and the face alone, made
+ * once per session instead of at every frame. */
+typedef struct emo_fap_plan {
+    double unit[3];             /* FAP units per mm: 1024 / MNS0, MW0, ENS0 */
+    int nmoved;                 /* FAPs a frame may move */
+    uint8_t moved[EMOLIP_NFAPS]; /* their indices (FAP - 1), ascending */
+} emo_fap_plan;
+void emo_fap_plan_init(emo_fap_plan *plan, const emo_rules *r,
+                       const double fapu[3]);
+/* emo_fap_compute with a plan made for the same rules: the same values. */
+void emo_fap_compute_planned(const emo_fap_plan *plan, const emo_rules *r,
+                             const double lip[EMO_NL], double ratio, double tau,
+                             int correlation, int32_t fap[EMOLIP_NFAPS]);
 
 #endif /* EMOLIP_INTERNAL_H */

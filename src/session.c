@@ -27,6 +27,8 @@
 #include <string.h>
 
 #define COMPACT_MIN 256
+/* Distinct symbols whose lookups a session keeps (a phone set has fewer). */
+#define LOOKUP_CACHE 128
 
 /* A target point of one parameter's track. */
 typedef struct track_pt {
@@ -42,6 +44,13 @@ typedef struct track {
     int64_t base;    /* absolute index of pt[0] */
     int64_t posted;  /* absolute count of points whose q is final */
     int64_t cursor;  /* absolute index k of the interval of the last frame */
+    /* The tangents at both ends of interval hk, kept while frames fall in
+     * it (at 100 fps, about five frames do) and m1 handed on as the next
+     * interval's m0; hk is -1 when nothing is kept. A tangent is final once
+     * the interval may be evaluated (see locate), so keeping it changes no
+     * value. */
+    int64_t hk;
+    double hm0, hm1;
 } track;
 
 struct emolip_session {
@@ -54,6 +63,21 @@ struct emolip_session {
     int coarticulation, correlation, info;
     double m[EMO_NE][EMO_NL];
     uint8_t mask[EMOLIP_NFAPS];
+
+    /* Derived from the settings (derive_settings), so that no push or frame
+     * works them out again; the values are those the stages would give. */
+    emo_fap_plan fap_plan;      /* FAP units, the FAPs a frame moves */
+    double gain[EMO_NL];        /* articulation gain of each parameter */
+    double ref_dur[EMO_MAX_VISEMES][2]; /* reference duration of a viseme
+                                           (slot 0 or 1) for the emotion;
+                                           NaN until first needed */
+
+    /* Lookups answered so far: a pure function of the table, the database
+     * and the symbol, all fixed for the session's life. Open addressing on
+     * a hash of the symbol; lookup_sym[i][0] == 0 marks a free slot. */
+    char lookup_sym[LOOKUP_CACHE][EMOLIP_MAX_SYMBOL];
+    emolip_lookup lookup_val[LOOKUP_CACHE];
+    int nlookups;
 
     /* state */
     int started, finished;
@@ -162,6 +186,7 @@ static void clear_stream(emolip_session *s)
         t->base = 0;
         t->posted = 0;
         t->cursor = 0;
+        t->hk = -1;
     }
     s->nframes_out = 0;
     s->total_frames = -1;
@@ -176,6 +201,18 @@ static int start_tracks(emolip_session *s)
         if (track_add(&s->tr[p], 0.0, 0.0, 1))
             return -1;
     return 0;
+}
+
+/* Works out what depends on the settings alone; called whenever they
+ * change. */
+static void derive_settings(emolip_session *s)
+{
+    const emo_rules *r = &s->db->rules;
+    emo_fap_plan_init(&s->fap_plan, r, s->fapu);
+    for (int p = 0; p < EMO_NL; p++)
+        s->gain[p] = emo_articulation_gain(r, s->articulation, p);
+    for (int v = 0; v < EMO_MAX_VISEMES; v++)
+        s->ref_dur[v][0] = s->ref_dur[v][1] = NAN;
 }
 
 int emolip_session_new(emolip_session **out, const emolip_db *db,
@@ -203,6 +240,7 @@ int emolip_session_new(emolip_session **out, const emolip_db *db,
     for (int p = 0; p < EMO_NL; p++)
         s->m[EMOLIP_EMOTION_NEUTRAL][p] = 1.0;
     emo_fap_mask(&db->rules, s->mask);
+    derive_settings(s);
     clear_stream(s);
     if (start_tracks(s)) {
         emolip_session_free(s);
@@ -257,10 +295,8 @@ static int set_flag(emolip_session *s, int *flag, double v, const char *name)
     return EMOLIP_OK;
 }
 
-int emolip_session_set(emolip_session *s, int param, double v)
+static int set_param(emolip_session *s, int param, double v)
 {
-    if (!s)
-        return EMOLIP_ERR_ARG;
     if (s->started)
         return fail(s, EMOLIP_ERR_STATE,
                     "settings cannot change once phonemes have been pushed "
@@ -317,6 +353,16 @@ int emolip_session_set(emolip_session *s, int param, double v)
     }
 }
 
+int emolip_session_set(emolip_session *s, int param, double v)
+{
+    if (!s)
+        return EMOLIP_ERR_ARG;
+    int rc = set_param(s, param, v);
+    if (rc == EMOLIP_OK)
+        derive_settings(s);
+    return rc;
+}
+
 int emolip_session_get(const emolip_session *s, int param, double *v)
 {
     if (!s || !v)
@@ -358,8 +404,10 @@ int emolip_session_set_emotion(emolip_session *s, const emolip_emotion *e)
         return fail(s, EMOLIP_ERR_STATE,
                     "the emotion cannot change once phonemes have been pushed");
     int rc = check_emotion_rows(s, e->m);
-    if (rc == EMOLIP_OK)
+    if (rc == EMOLIP_OK) {
         memcpy(s->m, e->m, sizeof s->m);
+        derive_settings(s);
+    }
     return rc;
 }
 
@@ -369,6 +417,11 @@ int emolip_session_set_emotion(emolip_session *s, const emolip_emotion *e)
  * (tension) values. */
 static int queue_infos(emolip_session *s)
 {
+    if (!s->info) {
+        /* nothing to queue: no point need be kept for an info */
+        s->info_seg = s->resolved;
+        return 0;
+    }
     while (s->info_seg < s->resolved) {
         emo_seg *first = seg_at(s, s->info_seg);
         int64_t nparts = first->nparts;
@@ -428,6 +481,10 @@ static void post_tracks(emolip_session *s)
     for (int p = 0; p < EMO_NL; p++) {
         track *t = &s->tr[p];
         int64_t end = track_end(t);
+        if (s->tension == 0.0) {
+            t->posted = end; /* q = v already: nothing waits for a neighbour */
+            continue;
+        }
         while (t->posted < end) {
             int64_t j = t->posted;
             track_pt *x = pt_at(t, j);
@@ -447,10 +504,7 @@ static void post_tracks(emolip_session *s)
 static int finalise(emolip_session *s, emo_seg *g)
 {
     for (int p = 0; p < EMO_NL; p++) {
-        double gain = g->kind == EMOLIP_KIND_PAUSE
-                          ? 0.0
-                          : g->rate * emo_articulation_gain(&s->db->rules,
-                                                            s->articulation, p);
+        double gain = g->kind == EMOLIP_KIND_PAUSE ? 0.0 : g->rate * s->gain[p];
         track *t = &s->tr[p];
         g->pt0[p] = track_end(t);
         for (int i = 0; i < g->npts; i++)
@@ -514,14 +568,6 @@ static int advance(emolip_session *s)
 
 /* ---- push ------------------------------------------------------------------ */
 
-static int add_segment(emolip_session *s, const emo_seg *g)
-{
-    if (grow((void **)&s->seg, &s->segcap, s->nseg + 1, sizeof *s->seg))
-        return -1;
-    s->seg[s->nseg++] = *g;
-    return 0;
-}
-
 static void pause_targets(const emo_rules *r, emo_seg *g)
 {
     double hold = r->pause_hold;
@@ -558,13 +604,42 @@ static void warn(emolip_session *s, const char *symbol, const emolip_lookup *lk)
     }
 }
 
+/* emolip_lang_lookup through the session's cache of answers; symbol has
+ * len < EMOLIP_MAX_SYMBOL bytes. */
+static int lookup(emolip_session *s, const char *symbol, size_t len,
+                  emolip_lookup *out)
+{
+    uint32_t h = 2166136261u; /* FNV-1a */
+    for (size_t i = 0; i < len; i++)
+        h = (h ^ (unsigned char)symbol[i]) * 16777619u;
+    /* at most half full, so a probe always ends at a free slot */
+    for (size_t probe = 0;; probe++) {
+        size_t i = (h + probe) & (LOOKUP_CACHE - 1);
+        char *key = s->lookup_sym[i];
+        if (key[0] == '\0') {
+            int rc = emolip_lang_lookup(s->lang, s->db, symbol, out);
+            if (rc == EMOLIP_OK && s->nlookups < LOOKUP_CACHE / 2) {
+                memcpy(key, symbol, len + 1);
+                s->lookup_val[i] = *out;
+                s->nlookups++;
+            }
+            return rc;
+        }
+        if (memcmp(key, symbol, len + 1) == 0) {
+            *out = s->lookup_val[i];
+            return EMOLIP_OK;
+        }
+    }
+}
+
 static int push_one(emolip_session *s, const char *symbol, double duration,
                     int32_t stress)
 {
     if (!symbol || !*symbol)
         return fail(s, EMOLIP_ERR_ARG, "phoneme %lld: empty symbol",
                     (long long)s->nphonemes);
-    if (strlen(symbol) >= EMOLIP_MAX_SYMBOL)
+    size_t len = strlen(symbol);
+    if (len >= EMOLIP_MAX_SYMBOL)
         return fail(s, EMOLIP_ERR_ARG, "phoneme %lld: symbol longer than %d bytes",
                     (long long)s->nphonemes, EMOLIP_MAX_SYMBOL - 1);
     if (!isfinite(duration) || duration < 0.0 || duration > 60.0)
@@ -585,7 +660,7 @@ static int push_one(emolip_session *s, const char *symbol, double duration,
                     "push after finish: reset the session to start a new utterance");
 
     emolip_lookup lk;
-    int rc = emolip_lang_lookup(s->lang, s->db, symbol, &lk);
+    int rc = lookup(s, symbol, len, &lk);
     if (rc < 0)
         return fail(s, rc, "phoneme %lld '%s': lookup failed: %s",
                     (long long)s->nphonemes, symbol, emolip_status_str(rc));
@@ -605,41 +680,45 @@ static int push_one(emolip_session *s, const char *symbol, double duration,
     for (int j = 0; j < lk.nvisemes; j++) {
         int v = lk.viseme[j];
         int slot = s->db->vis[v].kind == EMOLIP_KIND_VOWEL ? stressed : 0;
-        ref += emo_emotion_duration(s->db, s->m, v, slot);
+        if (isnan(s->ref_dur[v][slot]))
+            s->ref_dur[v][slot] = emo_emotion_duration(s->db, s->m, v, slot);
+        ref += s->ref_dur[v][slot];
     }
     double ratio = s->rate > 0.0 ? 1.0 / s->rate : ref > 0.0 ? duration / ref : 1.0;
     double factor = emo_rate_factor(&s->db->rules, ratio);
 
     for (int j = 0; j < nparts; j++) {
-        emo_seg g;
-        memset(&g, 0, sizeof g);
-        g.phoneme = index;
-        g.part = j;
-        g.nparts = nparts;
-        g.source = lk.source;
-        emo_strlcpy(g.symbol, symbol, sizeof g.symbol);
+        /* built in place, at the end of the array */
+        if (grow((void **)&s->seg, &s->segcap, s->nseg + 1, sizeof *s->seg))
+            return fail(s, EMOLIP_ERR_NOMEM, "out of memory");
+        emo_seg *g = &s->seg[s->nseg];
+        memset(g, 0, sizeof *g);
+        g->phoneme = index;
+        g->part = j;
+        g->nparts = nparts;
+        g->source = lk.source;
+        emo_strlcpy(g->symbol, symbol, sizeof g->symbol);
         double share = nparts == 1 ? 1.0 : j == 0 ? lk.split : 1.0 - lk.split;
-        g.start = start;
-        g.dur = duration * share;
-        start += g.dur;
-        g.ratio = ratio;
-        g.rate = factor;
+        g->start = start;
+        g->dur = duration * share;
+        start += g->dur;
+        g->ratio = ratio;
+        g->rate = factor;
         if (lk.nvisemes == 0) {
-            g.kind = EMOLIP_KIND_PAUSE;
-            g.viseme = -1;
-            g.ratio = 1.0;
-            g.rate = 1.0;
-            pause_targets(&s->db->rules, &g);
+            g->kind = EMOLIP_KIND_PAUSE;
+            g->viseme = -1;
+            g->ratio = 1.0;
+            g->rate = 1.0;
+            pause_targets(&s->db->rules, g);
         } else {
-            g.viseme = lk.viseme[j];
-            g.kind = s->db->vis[g.viseme].kind;
-            g.stressed = g.kind == EMOLIP_KIND_VOWEL ? stressed : 0;
-            if (g.kind == EMOLIP_KIND_VOWEL)
-                emo_vowel_targets(s->db, s->m, &g);
+            g->viseme = lk.viseme[j];
+            g->kind = s->db->vis[g->viseme].kind;
+            g->stressed = g->kind == EMOLIP_KIND_VOWEL ? stressed : 0;
+            if (g->kind == EMOLIP_KIND_VOWEL)
+                emo_vowel_targets(s->db, s->m, g);
             /* consonants get their targets from their stretch */
         }
-        if (add_segment(s, &g))
-            return fail(s, EMOLIP_ERR_NOMEM, "out of memory");
+        s->nseg++;
     }
     if (advance(s))
         return fail(s, EMOLIP_ERR_NOMEM, "out of memory");
@@ -757,15 +836,19 @@ static double tangent(const track *t, int64_t k, int64_t n)
     return emo_curve_tangent(a->t, a->q, b->t, b->q, c->t, c->q);
 }
 
-static double evaluate(const track *t, int64_t k, double x)
+static double evaluate(track *t, int64_t k, double x)
 {
     int64_t n = track_end(t);
     const track_pt *a = pt_at(t, k);
     if (k + 1 >= n)
         return a->q;
+    if (k != t->hk) {
+        t->hm0 = t->hk >= 0 && k == t->hk + 1 ? t->hm1 : tangent(t, k, n);
+        t->hm1 = tangent(t, k + 1, n);
+        t->hk = k;
+    }
     const track_pt *b = pt_at(t, k + 1);
-    return emo_curve_eval(a->t, a->q, tangent(t, k, n), b->t, b->q,
-                          tangent(t, k + 1, n), x);
+    return emo_curve_eval(a->t, a->q, t->hm0, b->t, b->q, t->hm1, x);
 }
 
 /* The phoneme sounding at time x, and its duration ratio. */
@@ -797,7 +880,7 @@ static int next_frame(emolip_session *s, emolip_frame *f)
     for (int p = 0; p < EMO_NL; p++)
         if (!locate(s, &s->tr[p], x, &k[p]))
             return EMOLIP_AGAIN;
-    memset(f, 0, sizeof *f);
+    /* every field is written below: no clearing of the whole frame */
     f->index = s->nframes_out;
     f->time = x;
     double ratio;
@@ -806,9 +889,10 @@ static int next_frame(emolip_session *s, emolip_frame *f)
         s->tr[p].cursor = k[p];
         f->lip[p] = evaluate(&s->tr[p], k[p], x);
     }
-    emo_fap_compute(&s->db->rules, s->fapu, f->lip, ratio, s->tension,
-                    s->correlation, f->fap);
+    emo_fap_compute_planned(&s->fap_plan, &s->db->rules, f->lip, ratio,
+                            s->tension, s->correlation, f->fap);
     memcpy(f->mask, s->mask, sizeof f->mask);
+    memset(f->reserved, 0, sizeof f->reserved);
     s->nframes_out++;
     return EMOLIP_OK;
 }

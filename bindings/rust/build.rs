@@ -42,12 +42,20 @@ fn main() {
 
 fn link_installed(dir: &Path) {
     if !dir.is_dir() {
-        fail(&format!("EMOLIP_LIB_DIR={} is not a directory", dir.display()));
+        fail(&format!(
+            "EMOLIP_LIB_DIR={} is not a directory",
+            dir.display()
+        ));
     }
     println!("cargo:rustc-link-search=native={}", dir.display());
-    let shared = ["libemolip.so", "libemolip.dylib", "emolip.dll", "emolip.lib"]
-        .iter()
-        .any(|f| dir.join(f).exists());
+    let shared = [
+        "libemolip.so",
+        "libemolip.dylib",
+        "emolip.dll",
+        "emolip.lib",
+    ]
+    .iter()
+    .any(|f| dir.join(f).exists());
     if shared {
         println!("cargo:rustc-link-lib=dylib=emolip");
         if env::var("CARGO_CFG_TARGET_FAMILY").as_deref() == Ok("unix") {
@@ -149,12 +157,19 @@ fn build_from_source(root: &Path) {
     if let Ok(extra) = env::var("EMOLIP_CFLAGS") {
         flags.extend(extra.split_whitespace().map(str::to_string));
     }
-    let jobs: usize = env::var("NUM_JOBS").ok().and_then(|j| j.parse().ok()).unwrap_or(2).max(1);
+    let jobs: usize = env::var("NUM_JOBS")
+        .ok()
+        .and_then(|j| j.parse().ok())
+        .unwrap_or(2)
+        .max(1);
 
     let mut objects = Vec::new();
     let mut running: Vec<(PathBuf, Child)> = Vec::new();
     for src in &srcs {
-        let stem = src.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        let stem = src
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
         let obj = obj_dir.join(format!("{stem}.o"));
         let child = Command::new(&cc)
             .args(&flags)
@@ -204,6 +219,9 @@ fn wait((src, child): (PathBuf, Child)) {
         println!("cargo:warning={line}");
     }
     if !output.status.success() {
-        fail(&format!("compiling {} failed:\n{diagnostics}", src.display()));
+        fail(&format!(
+            "compiling {} failed:\n{diagnostics}",
+            src.display()
+        ));
     }
 }

@@ -43,6 +43,9 @@ int cli_error(int status, const char *fmt, ...) CLI_PRINTF(2, 3);
 /* "emolip: warning: message", unless quiet. */
 void cli_warning(const char *fmt, ...) CLI_PRINTF(1, 2);
 void cli_set_quiet(int quiet);
+/* -v: also warn about the table's designed nearest-viseme fallbacks. */
+void cli_set_verbose(int verbose);
+int cli_verbose(void);
 /* A one-line progress report on standard error, shown only when it is a
  * terminal, not quiet, and the run has gone on for a while; updated at
  * most a few times a second. cli_progress_end erases it. */
@@ -154,7 +157,7 @@ enum cli_out_format {
 /* What shapes the animation: the part of the options that --compare-with
  * may change for the second run of a plot. */
 typedef struct cli_settings {
-    const char *emotion;  /* NULL: neutral */
+    char emotion[512];    /* name or file; "": neutral */
     double tension;       /* -1 .. 1 */
     double articulation;  /* -1 .. 1 */
     double rate;          /* 0: from the durations */
@@ -182,6 +185,7 @@ typedef struct cli_opts {
     const char *compare_with;    /* --compare-with */
     const char *title;      /* --title */
     int quiet;              /* -q */
+    int verbose;            /* -v */
     int help;               /* -h, --help */
     int nargs;
     char **args;            /* operands, in order */
@@ -253,7 +257,8 @@ typedef struct cli_run {
     cli_sink sink;
     emolip_frame *batch;
     size_t batch_cap;
-    int64_t fallbacks;    /* lookups answered by a fallback so far */
+    int64_t unknown;      /* symbols not in the table so far */
+    int64_t nearest;      /* lookups answered by the nearest viseme so far */
     cli_buf warned;       /* symbols already warned about, NUL-separated */
     size_t utterances;
     double seconds;
@@ -291,8 +296,11 @@ cli_sink cli_output_sink(cli_output *out);
 /* Completes the file when status is CLI_EXIT_OK; otherwise discards it
  * (a partial file is removed). Returns the final status. */
 int cli_output_close(cli_output *out, int status);
-/* True when output goes to FAP format and thus needs no phoneme info. */
+/* True for the formats that need each phoneme's details (json, targets). */
 int cli_output_wants_info(const cli_output *out);
+/* Pushes what has been written so far to the reader (a pipe to a player
+ * sees each utterance as soon as it is animated). */
+int cli_output_flush(cli_output *out);
 
 /* ---- commands ---- */
 

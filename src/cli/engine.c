@@ -257,15 +257,19 @@ static int already_warned(cli_run *r, const char *symbol)
     return 0;
 }
 
-/* One warning per symbol that fell back to another viseme. */
+/* One warning per symbol that fell back to another viseme: always for a
+ * symbol the table does not list; with -v also for the nearest-viseme
+ * fallbacks, which tables use by design (English ng, Italian j). */
 static void warn_fallback(cli_run *r, const cli_utt *u, const cli_phone *ph,
                           const char *symbol)
 {
-    int64_t now = emolip_session_counter(r->s, EMOLIP_COUNT_NEAREST) +
-                  emolip_session_counter(r->s, EMOLIP_COUNT_UNKNOWN);
-    if (now <= r->fallbacks)
+    int64_t unknown = emolip_session_counter(r->s, EMOLIP_COUNT_UNKNOWN);
+    int64_t nearest = emolip_session_counter(r->s, EMOLIP_COUNT_NEAREST);
+    int warn = unknown > r->unknown || (nearest > r->nearest && cli_verbose());
+    r->unknown = unknown;
+    r->nearest = nearest;
+    if (!warn)
         return;
-    r->fallbacks = now;
     if (already_warned(r, symbol))
         return;
     const char *msg = emolip_session_last_warning(r->s);

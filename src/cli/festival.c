@@ -618,6 +618,8 @@ static int animate(say_state *st, const char *source, int line,
     }
     rc = cli_run_push(&st->run, &u);
     cli_utt_free(&u);
+    if (rc == CLI_EXIT_OK)
+        rc = cli_output_flush(&st->out);
     if (rc == CLI_EXIT_OK && st->wav.f) {
         char path[600];
         snprintf(path, sizeof path, "%s/utt.wav", st->fest.tmpdir);
@@ -701,6 +703,10 @@ static int make_tmpdir(festival *f)
 
 static int say_setup(say_state *st, cli_opts *o)
 {
+    char path[1024];
+    if (find_festival(path, sizeof path) != 0) /* before anything else */
+        return cli_error(CLI_EXIT_USAGE, "festival is not installed; %s",
+                         INSTALL_HINT);
     if (!o->lang)
         o->lang = o->voice ? lang_of_voice(o->voice) : "it";
     int rc = cli_engine_open(&st->e, o);

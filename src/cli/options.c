@@ -132,9 +132,9 @@ static int opt_lang(cli_opts *o, const char *opt, const char *arg)
 
 static int opt_emotion(cli_opts *o, const char *opt, const char *arg)
 {
-    if (!*arg)
+    if (!*arg || strlen(arg) >= sizeof o->set.emotion)
         return bad_value(opt, arg, "an emotion name or file");
-    o->set.emotion = arg;
+    snprintf(o->set.emotion, sizeof o->set.emotion, "%s", arg);
     return CLI_EXIT_OK;
 }
 
@@ -291,6 +291,13 @@ static int opt_quiet(cli_opts *o, const char *opt, const char *arg)
     return CLI_EXIT_OK;
 }
 
+static int opt_verbose(cli_opts *o, const char *opt, const char *arg)
+{
+    (void)opt, (void)arg;
+    o->verbose = 1;
+    return CLI_EXIT_OK;
+}
+
 static int opt_help(cli_opts *o, const char *opt, const char *arg)
 {
     (void)opt, (void)arg;
@@ -313,7 +320,8 @@ static const option options[] = {
     {"rate", 0, "auto|VALUE", ENGINE, opt_rate,
      "speech rate: from the durations, or VALUE (0.1 to 10) times the "
      "recorded rate (default: auto)"},
-    {"fps", 0, "N", ENGINE, opt_fps, "frames per second, 1 to 1000 (default: 25)"},
+    {"fps", 0, "N", ENGINE, opt_fps,
+     "frames per second, 1 to 1000 (default: 25; plot: 100)"},
     {"fapu", 0, "MNS0,MW0,ENS0", ENGINE, opt_fapu,
      "the face's mouth-nose separation, mouth width and eye-nose separation "
      "in mm (default: the database's)"},
@@ -346,6 +354,8 @@ static const option options[] = {
      "correlation"},
     {"title", 0, "TEXT", CLI_CMD_PLOT, opt_title, "title of the plot"},
     {"quiet", 'q', NULL, ALL, opt_quiet, "no warnings and no progress line"},
+    {"verbose", 'v', NULL, ALL, opt_verbose,
+     "also warn where the table's nearest-viseme fallback chose a viseme"},
     {"help", 'h', NULL, ALL, opt_help, "show this help and exit"},
 };
 #define NOPTIONS (sizeof options / sizeof options[0])
@@ -477,6 +487,7 @@ int cli_parse_options(cli_opts *o, int command, int argc, char **argv)
     }
     o->args[o->nargs] = NULL;
     cli_set_quiet(o->quiet);
+    cli_set_verbose(o->verbose);
     return CLI_EXIT_OK;
 }
 
@@ -487,9 +498,9 @@ static int apply_setting(cli_settings *s, const char *key, const char *value)
     char opt[80];
     snprintf(opt, sizeof opt, "--compare-with %s", key);
     if (strcmp(key, "emotion") == 0) {
-        if (!*value)
+        if (!*value || strlen(value) >= sizeof s->emotion)
             return bad_value(opt, value, "an emotion name or file");
-        s->emotion = value;
+        snprintf(s->emotion, sizeof s->emotion, "%s", value);
         return CLI_EXIT_OK;
     }
     if (strcmp(key, "tension") == 0)
@@ -512,9 +523,7 @@ static int apply_setting(cli_settings *s, const char *key, const char *value)
 }
 
 /* Items are separated by commas or blanks; an item without '=' goes on
- * with the value before it, so "fapu=30,50,51" keeps its commas. The
- * strings are kept for the life of the program (emotion names point into
- * them); a command parses at most two lists. */
+ * with the value before it, so "fapu=30,50,51" keeps its commas. */
 int cli_parse_settings(cli_settings *s, const char *spec)
 {
     size_t n = strlen(spec);
@@ -545,8 +554,7 @@ int cli_parse_settings(cli_settings *s, const char *spec)
         for (; i < npieces && !strchr(piece[i], '='); i++)
             cli_buf_printf(&value, ",%s", piece[i]);
         rc = apply_setting(s, key, value.data);
-        if (strcmp(key, "emotion") != 0 || rc != CLI_EXIT_OK)
-            cli_buf_free(&value);
+        cli_buf_free(&value);
     }
     free(copy);
     return rc;
@@ -556,7 +564,7 @@ void cli_describe_settings(const cli_settings *s, char *buf, size_t cap)
 {
     cli_buf b = {0};
     char num[CLI_NUMBER_MAX];
-    const char *emotion = s->emotion ? cli_basename(s->emotion) : "neutral";
+    const char *emotion = *s->emotion ? cli_basename(s->emotion) : "neutral";
     cli_buf_puts(&b, emotion);
     if (s->tension != 0)
         cli_buf_printf(&b, ", tension %s", s->tension == 1    ? "strong"

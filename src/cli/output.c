@@ -253,7 +253,9 @@ static int json_begin(cli_output *out)
                    s->coarticulation ? "true" : "false",
                    s->correlation ? "true" : "false");
     cli_buf_puts(&b, "\"frames\": [");
-    return put_buf(out, out->out, &b);
+    int rc = put_buf(out, out->out, &b);
+    cli_buf_free(&b);
+    return rc;
 }
 
 static void json_frame(cli_buf *b, const emolip_frame *f)
@@ -443,6 +445,13 @@ cli_sink cli_output_sink(cli_output *out)
 int cli_output_wants_info(const cli_output *out)
 {
     return out->format == CLI_OUT_JSON || out->format == CLI_OUT_TARGETS;
+}
+
+int cli_output_flush(cli_output *out)
+{
+    if (out->out && fflush(out->out) != 0)
+        return write_failed(out);
+    return CLI_EXIT_OK;
 }
 
 /* ---- open and close ---- */

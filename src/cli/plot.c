@@ -398,7 +398,8 @@ int cli_cmd_plot(const cli_opts *o)
 
     cli_settings sets[2] = {o->set, o->set};
     if (o->compare_emotion)
-        sets[1].emotion = o->compare_emotion;
+        snprintf(sets[1].emotion, sizeof sets[1].emotion, "%s",
+                 o->compare_emotion);
     else if (o->compare_with && rc == CLI_EXIT_OK)
         rc = cli_parse_settings(&sets[1], o->compare_with);
     int fps = o->fps_given ? o->fps : PLOT_FPS;

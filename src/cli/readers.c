@@ -279,7 +279,7 @@ static int read_segs(reader *r)
         first = 0;
         if (t.n != 3)
             return rd_error(r, r->line,
-                            "expected END_TIME COLOR PHONE, found %d fields",
+                            "expected END_TIME COLOUR PHONE, found %d fields",
                             t.n);
         double end;
         if (cli_parse_number(t.tok[0], &end) != 0)
@@ -543,8 +543,11 @@ static int tg_next(tg_lexer *lx)
 {
     for (;;) {
         if (lx->p >= lx->end) {
+            /* The end is on the last line, not after its newline. */
             lx->kind = TG_END;
             lx->tok_line = lx->line;
+            if (lx->line > 1 && lx->p[-1] == '\n')
+                lx->tok_line--;
             return CLI_EXIT_OK;
         }
         char c = *lx->p;
@@ -622,8 +625,9 @@ static int tg_count(tg_lexer *lx, const char *what, long *out)
 
 typedef struct tg_interval {
     double xmin, xmax;
-    size_t text; /* offset in the tier set's text arena */
-    int line;
+    size_t text;   /* offset in the tier set's text arena */
+    int line;      /* of its start time */
+    int text_line; /* of its label */
 } tg_interval;
 
 typedef struct tg_tier {
@@ -673,6 +677,7 @@ static int tg_read_tier(tg_lexer *lx, tg_file *f, tg_tier *tier)
         if ((rc = tg_expect(lx, TG_NUMBER, "a time")) != CLI_EXIT_OK)
             return rc;
         iv->xmin = iv->xmax = lx->number;
+        iv->line = lx->tok_line;
         if (tier->interval) {
             if ((rc = tg_expect(lx, TG_NUMBER, "an interval's xmax")) !=
                 CLI_EXIT_OK)
@@ -681,7 +686,7 @@ static int tg_read_tier(tg_lexer *lx, tg_file *f, tg_tier *tier)
         }
         if ((rc = tg_expect(lx, TG_STRING, "a label")) != CLI_EXIT_OK)
             return rc;
-        iv->line = lx->tok_line;
+        iv->text_line = lx->tok_line;
         iv->text = f->arena.len;
         if (cli_buf_add(&f->arena, lx->text.data, lx->text.len + 1) != 0)
             return cli_error(CLI_EXIT_FAIL, "out of memory");
@@ -795,11 +800,12 @@ static int tg_to_phones(reader *r, const tg_file *f, const tg_tier *tier)
         if (a < prev)
             return rd_error(r, iv->line, "interval overlaps the one before");
         char sym[EMOLIP_MAX_SYMBOL];
-        if (tg_label(r, f->arena.data + iv->text, iv->line, sym) != CLI_EXIT_OK)
+        if (tg_label(r, f->arena.data + iv->text, iv->text_line, sym) !=
+            CLI_EXIT_OK)
             return CLI_EXIT_USAGE;
         if (a > prev && add_phone(r, "", a - prev, iv->line) != CLI_EXIT_OK)
             return CLI_EXIT_USAGE;
-        if (add_phone(r, sym, b - a, iv->line) != CLI_EXIT_OK)
+        if (add_phone(r, sym, b - a, iv->text_line) != CLI_EXIT_OK)
             return CLI_EXIT_USAGE;
         prev = b;
     }

@@ -17,6 +17,7 @@
 /* The program's only mutable global: how standard error is being used. */
 static struct {
     int quiet;
+    int verbose;
     int progress_shown;   /* a progress line is on the terminal */
     int progress_checked; /* isatty has been asked */
     int progress_tty;
@@ -65,6 +66,10 @@ void cli_warning(const char *fmt, ...)
 }
 
 void cli_set_quiet(int quiet) { diag.quiet = quiet; }
+
+void cli_set_verbose(int verbose) { diag.verbose = verbose; }
+
+int cli_verbose(void) { return diag.verbose && !diag.quiet; }
 
 void cli_progress(size_t utterances, double seconds)
 {

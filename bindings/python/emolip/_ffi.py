@@ -204,8 +204,9 @@ class emolip_param(enum.IntEnum):
     EMOLIP_PARAM_COARTICULATION = 9
     # 1 correlation rules on, 0 off; 1
     EMOLIP_PARAM_CORRELATION = 10
-    # 1 queue a emolip_phoneme_info per
-    # phoneme for emolip_session_pull_info;
+    # 1 queue an emolip_phoneme_info per
+    # phoneme for emolip_session_pull_info
+    # (held until pulled: pull as you go);
     # 0
     EMOLIP_PARAM_INFO = 11
 

@@ -1,7 +1,6 @@
 """The loaded, immutable objects: viseme databases, language tables, emotions."""
 
 import ctypes
-import math
 import os
 import re
 from typing import NamedTuple, Optional, Tuple
@@ -395,6 +394,3 @@ def as_emotion(emotion):
         return Emotion.recorded(emotion)
     return Emotion.named(emotion)
 
-
-def is_nan(x):
-    return isinstance(x, float) and math.isnan(x)

@@ -6,12 +6,12 @@ Formats (``format=`` names):
   lines up to a line ``#``, then ``END_TIME COLOR PHONE`` a line (end times in
   seconds).
 - ``"labels"``: HTK or MOCHA labels, ``START END PHONE`` a line, in seconds,
-  or in HTK's 100 ns units (detected: every time a whole number, some at
-  least 1000).
+  or in HTK's 100 ns units (detected: every time a whole number, the last
+  end at least 10000).
 - ``"mbrola"``: MBROLA ``.pho``, ``PHONE DURATION_MS [POS% PITCH]...``;
   ``;`` starts a comment.
 - ``"tsv"``: ``PHONE<TAB>DURATION_MS`` a line (a first line whose duration
-  is not a number is a header).
+  is not a number is a header; ``#`` comment lines).
 - ``"textgrid"``: Praat TextGrid, long or short text form (UTF-8 or UTF-16);
   the phone tier (``tier=`` a name or 1-based number; by default the interval
   tier whose name contains "phone", or the only one).
@@ -57,8 +57,8 @@ _NUMBER = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
 
 def _ticks(text, scale, source, line, what):
-    """A decimal number of seconds (scale 1) or milliseconds (scale 1000) or
-    ticks (scale 1/TICKS) -> a whole number of 100 ns ticks, exactly rounded."""
+    """A decimal number of seconds (scale 1), milliseconds (scale 1000) or
+    100 ns ticks (scale TICKS) -> a whole number of ticks, exactly rounded."""
     if not _NUMBER.match(text):
         raise _error(source, line, "%s: expected a number, found %r" % (what, text))
     value = Fraction(text) * TICKS / scale
@@ -126,8 +126,8 @@ def parse_labels(text, source="<text>"):
             raise _error(source, n, "expected START END PHONE, found %r" % line.strip())
         rows.append((n, fields[0], fields[1], fields[2]))
     whole = all(re.match(r"^\d+$", r[1]) and re.match(r"^\d+$", r[2]) for r in rows)
-    htk = whole and any(int(r[2]) >= 1000 for r in rows)
-    scale = Fraction(1, TICKS) if htk else 1
+    htk = whole and bool(rows) and int(rows[-1][2]) >= 10000
+    scale = TICKS if htk else 1  # HTK: the numbers are ticks already
     out, prev = [], None
     for n, a, b, sym in rows:
         s = _ticks(a, scale, source, n, "start time")
@@ -161,14 +161,19 @@ def parse_mbrola(text, source="<text>"):
 
 
 def parse_tsv(text, source="<text>"):
-    """TSV: ``PHONE<TAB>DURATION_MS`` lines, with an optional header line."""
+    """TSV: ``PHONE<TAB>DURATION_MS`` lines, with an optional header line;
+    ``#`` starts a comment line, except for the pause phoneme ``#<TAB>300``."""
     out, first = [], True
     for n, line in enumerate(_lines(text), 1):
-        if not line.strip():
+        fields = line.split()
+        if not fields:
             continue
-        fields = [f.strip() for f in line.split("\t")]
-        if len(fields) < 2:
-            raise _error(source, n, "expected PHONE<TAB>DURATION_MS, found %r" % line.strip())
+        if fields[0].startswith("#") and not (len(fields) == 2 and fields[0] == "#"
+                                              and _NUMBER.match(fields[1])):
+            continue
+        if len(fields) != 2:
+            raise _error(source, n, "expected PHONE<TAB>DURATION_MS, found %d fields"
+                         % len(fields))
         header, first = first and not _NUMBER.match(fields[1]), False
         if header:
             continue

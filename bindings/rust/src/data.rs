@@ -138,7 +138,14 @@ impl Database {
         let name = cstring(source_name, "source name")?;
         // SAFETY: data is valid for data.len() bytes; the rest as in load.
         let ptr = load(|out, err, cap| unsafe {
-            ffi::emolip_db_load_mem(out, data.as_ptr().cast(), data.len(), name.as_ptr(), err, cap)
+            ffi::emolip_db_load_mem(
+                out,
+                data.as_ptr().cast(),
+                data.len(),
+                name.as_ptr(),
+                err,
+                cap,
+            )
         })?;
         Ok(Database { ptr })
     }
@@ -265,7 +272,10 @@ impl Database {
             )
         };
         check(status, || {
-            format!("no target: viseme {viseme} slot {slot} {} point {point}", lip.name())
+            format!(
+                "no target: viseme {viseme} slot {slot} {} point {point}",
+                lip.name()
+            )
         })?;
         Ok((t, v))
     }
@@ -275,15 +285,27 @@ impl Database {
         let mut s = 0.0;
         // SAFETY: a valid database; s is valid for writes.
         let status = unsafe {
-            ffi::emolip_db_duration(self.as_ptr(), emotion as c_int, int(viseme)?, int(slot)?, &mut s)
+            ffi::emolip_db_duration(
+                self.as_ptr(),
+                emotion as c_int,
+                int(viseme)?,
+                int(slot)?,
+                &mut s,
+            )
         };
-        check(status, || format!("no duration: viseme {viseme} slot {slot}"))?;
+        check(status, || {
+            format!("no duration: viseme {viseme} slot {slot}")
+        })?;
         Ok(s)
     }
 
     /// The face's default FAPU distances.
     pub fn default_fapu(&self) -> Fapu {
-        let mut f = Fapu { mns0: 0.0, mw0: 0.0, ens0: 0.0 };
+        let mut f = Fapu {
+            mns0: 0.0,
+            mw0: 0.0,
+            ens0: 0.0,
+        };
         // SAFETY: a valid database; the fields are valid for writes.
         unsafe { ffi::emolip_db_default_fapu(self.as_ptr(), &mut f.mns0, &mut f.mw0, &mut f.ens0) };
         f
@@ -344,7 +366,8 @@ impl Language {
     pub fn load(path: impl AsRef<Path>) -> Result<Language> {
         let c = path_cstring(path.as_ref())?;
         // SAFETY: valid C string and out/err pointers.
-        let ptr = load(|out, err, cap| unsafe { ffi::emolip_lang_load(out, c.as_ptr(), err, cap) })?;
+        let ptr =
+            load(|out, err, cap| unsafe { ffi::emolip_lang_load(out, c.as_ptr(), err, cap) })?;
         Ok(Language { ptr })
     }
 
@@ -358,7 +381,14 @@ impl Language {
         let name = cstring(source_name, "source name")?;
         // SAFETY: data is valid for data.len() bytes.
         let ptr = load(|out, err, cap| unsafe {
-            ffi::emolip_lang_load_mem(out, data.as_ptr().cast(), data.len(), name.as_ptr(), err, cap)
+            ffi::emolip_lang_load_mem(
+                out,
+                data.as_ptr().cast(),
+                data.len(),
+                name.as_ptr(),
+                err,
+                cap,
+            )
         })?;
         Ok(Language { ptr })
     }
@@ -367,7 +397,9 @@ impl Language {
     /// beside the data directories of [`data_dirs`]).
     pub fn named(name: &str) -> Result<Language> {
         let valid = !name.is_empty()
-            && name.bytes().all(|b| b.is_ascii_alphanumeric() || b"_.-".contains(&b));
+            && name
+                .bytes()
+                .all(|b| b.is_ascii_alphanumeric() || b"_.-".contains(&b));
         if !valid {
             return Err(Error::arg(format!("{name:?} is not a language table name")));
         }
@@ -411,14 +443,19 @@ impl Language {
         let c = cstring(symbol, "symbol")?;
         let mut out = ffi::emolip_lookup::default();
         // SAFETY: valid handles, C string and output struct.
-        let status = unsafe { ffi::emolip_lang_lookup(self.as_ptr(), db.as_ptr(), c.as_ptr(), &mut out) };
+        let status =
+            unsafe { ffi::emolip_lang_lookup(self.as_ptr(), db.as_ptr(), c.as_ptr(), &mut out) };
         check(status, || format!("cannot look up {symbol:?}"))?;
         let n = out.nvisemes.clamp(0, 2) as usize;
         Ok(Lookup {
             kind: Kind::from_raw(out.kind).unwrap_or(Kind::Pause),
             source: Source::from_raw(out.source),
             visemes: out.viseme[..n].iter().map(|&v| v.max(0) as usize).collect(),
-            stress: if out.stress < 0 { None } else { Some(out.stress != 0) },
+            stress: if out.stress < 0 {
+                None
+            } else {
+                Some(out.stress != 0)
+            },
             split: out.split,
         })
     }
@@ -433,7 +470,9 @@ impl Drop for Language {
 
 impl std::fmt::Debug for Language {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Language").field("name", &self.name()).finish()
+        f.debug_struct("Language")
+            .field("name", &self.name())
+            .finish()
     }
 }
 
@@ -489,7 +528,8 @@ impl Emotion {
     pub fn load(path: impl AsRef<Path>) -> Result<Emotion> {
         let c = path_cstring(path.as_ref())?;
         // SAFETY: valid C string and out/err pointers.
-        let ptr = load(|out, err, cap| unsafe { ffi::emolip_emotion_load(out, c.as_ptr(), err, cap) })?;
+        let ptr =
+            load(|out, err, cap| unsafe { ffi::emolip_emotion_load(out, c.as_ptr(), err, cap) })?;
         Ok(Emotion { ptr })
     }
 
@@ -497,7 +537,14 @@ impl Emotion {
     pub fn from_bytes(data: &[u8]) -> Result<Emotion> {
         // SAFETY: data is valid for data.len() bytes.
         let ptr = load(|out, err, cap| unsafe {
-            ffi::emolip_emotion_load_mem(out, data.as_ptr().cast(), data.len(), ptr::null(), err, cap)
+            ffi::emolip_emotion_load_mem(
+                out,
+                data.as_ptr().cast(),
+                data.len(),
+                ptr::null(),
+                err,
+                cap,
+            )
         })?;
         Ok(Emotion { ptr })
     }
@@ -553,7 +600,9 @@ impl Drop for Emotion {
 
 impl std::fmt::Debug for Emotion {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Emotion").field("name", &self.name()).finish()
+        f.debug_struct("Emotion")
+            .field("name", &self.name())
+            .finish()
     }
 }
 

@@ -114,7 +114,11 @@ pub(crate) unsafe fn text(p: *const c_char) -> String {
 
 /// The text in a caller buffer a loader wrote into.
 pub(crate) fn buffer_text(buf: &[c_char]) -> String {
-    let bytes: Vec<u8> = buf.iter().take_while(|&&c| c != 0).map(|&c| c as u8).collect();
+    let bytes: Vec<u8> = buf
+        .iter()
+        .take_while(|&&c| c != 0)
+        .map(|&c| c as u8)
+        .collect();
     String::from_utf8_lossy(&bytes).into_owned()
 }
 

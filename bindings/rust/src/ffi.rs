@@ -14,7 +14,7 @@ pub const EMOLIP_VERSION_MAJOR: c_int = 0;
 pub const EMOLIP_VERSION_MINOR: c_int = 1;
 pub const EMOLIP_VERSION_PATCH: c_int = 0;
 pub const EMOLIP_VERSION_STRING: &str = "0.1.0";
-/// MAJOR * 10000 + MINOR * 100 + PATCH
+/// MAJOR \* 10000 + MINOR \* 100 + PATCH
 pub const EMOLIP_VERSION_NUMBER: c_int = 100;
 /// Version of the database text format this library writes and reads best;
 /// it reads every version from EMOLIP_DB_FORMAT_MIN_COMPATIBLE up to it.
@@ -116,7 +116,7 @@ pub const EMOLIP_PARAM_TENSION: c_int = 3;
 /// -1 hypo .. 0 medium .. 1 hyper; 0
 pub const EMOLIP_PARAM_ARTICULATION: c_int = 4;
 /// 0: speech rate from the durations;
-/// r > 0 (0.1..10): r times the reference
+/// r \> 0 (0.1..10): r times the reference
 /// rate for every phoneme; 0
 pub const EMOLIP_PARAM_RATE: c_int = 5;
 /// mouth-nose separation, mm (1..1000)
@@ -130,8 +130,9 @@ pub const EMOLIP_PARAM_FAPU_ENS0: c_int = 8;
 pub const EMOLIP_PARAM_COARTICULATION: c_int = 9;
 /// 1 correlation rules on, 0 off; 1
 pub const EMOLIP_PARAM_CORRELATION: c_int = 10;
-/// 1 queue a emolip_phoneme_info per
-/// phoneme for emolip_session_pull_info;
+/// 1 queue an emolip_phoneme_info per
+/// phoneme for emolip_session_pull_info
+/// (held until pulled: pull as you go);
 /// 0
 pub const EMOLIP_PARAM_INFO: c_int = 11;
 
@@ -189,7 +190,7 @@ pub struct emolip_lang {
 
 /// An emotion: a 7x7 matrix, rows the recorded emotions (emolip_emotion_id
 /// order), columns the labial parameters (emolip_lip order). The targets of
-/// an emotion are, per parameter p, sum over rows e of M[e][p] * target_e[p].
+/// an emotion are, per parameter p, sum over rows e of M\[e\]\[p\] \* target_e\[p\].
 /// A recorded emotion is the matrix with a single row of ones.
 #[repr(C)]
 pub struct emolip_emotion {
@@ -220,7 +221,7 @@ pub struct emolip_lookup {
     pub viseme: [i32; 2],
     /// 1 or 0 as the table says, -1 if it says nothing
     pub stress: i32,
-    /// fraction of the duration given to viseme[0]
+    /// fraction of the duration given to viseme\[0\]
     pub split: c_double,
 }
 
@@ -239,7 +240,7 @@ impl Default for emolip_lookup {
 pub struct emolip_phoneme {
     /// NUL-terminated, borrowed for the call
     pub symbol: *const c_char,
-    /// seconds, finite, >= 0 and <= 60
+    /// seconds, finite, \>= 0 and \<= 60
     pub duration: c_double,
     /// emolip_stress
     pub stress: i32,
@@ -268,7 +269,7 @@ pub struct emolip_frame {
     pub phoneme: i64,
     /// labial parameters in mm
     pub lip: [c_double; 7],
-    /// FAP n at fap[n - 1], FAP units
+    /// FAP n at fap\[n - 1\], FAP units
     pub fap: [i32; 68],
     /// 1 where the engine drives FAP n
     pub mask: [u8; 68],
@@ -311,8 +312,8 @@ pub struct emolip_phoneme_info {
     /// target points per parameter, 0..6
     pub ntargets: i32,
     pub reserved: i32,
-    /// consonant: weight of context[0] per parameter
-    /// (1 - k goes to context[1]); NaN otherwise
+    /// consonant: weight of context\[0\] per parameter
+    /// (1 - k goes to context\[1\]); NaN otherwise
     pub k: [c_double; 7],
     /// speech-rate factor applied (1 = full targets)
     pub rate_factor: c_double,
@@ -414,8 +415,8 @@ extern "C" {
 
     pub fn emolip_emotion_id_find(name: *const c_char) -> c_int;
 
-    /// Loads a database from a file. On success *out is a new database (free it
-    /// with emolip_db_free) and EMOLIP_OK is returned; on failure *out is NULL,
+    /// Loads a database from a file. On success \*out is a new database (free it
+    /// with emolip_db_free) and EMOLIP_OK is returned; on failure \*out is NULL,
     /// a negative status is returned and err holds "file:line: message".
     pub fn emolip_db_load(
         out: *mut *mut emolip_db,
@@ -425,7 +426,7 @@ extern "C" {
     ) -> c_int;
 
     /// Loads a database from len bytes of text (need not be NUL-terminated).
-    /// source_name (may be NULL: "<memory>") is used in error messages.
+    /// source_name (may be NULL: "\<memory\>") is used in error messages.
     pub fn emolip_db_load_mem(
         out: *mut *mut emolip_db,
         data: *const c_char,
@@ -472,8 +473,8 @@ extern "C" {
 
     /// One recorded target point. slot is the stress for a vowel (0 unstressed,
     /// 1 stressed) and the context number for a consonant; point is 0 for P1,
-    /// 1 for P2, 2 for P3. *time is a fraction of the phoneme's duration,
-    /// *value is in mm.
+    /// 1 for P2, 2 for P3. \*time is a fraction of the phoneme's duration,
+    /// \*value is in mm.
     pub fn emolip_db_target(
         db: *const emolip_db,
         emotion: c_int,
@@ -537,7 +538,7 @@ extern "C" {
     /// the table does not list gives the table's default entry
     /// (EMOLIP_SOURCE_UNKNOWN). All three return EMOLIP_OK. Errors: ERR_ARG for
     /// a NULL argument, ERR_NOT_FOUND if db has no viseme at all of the kind the
-    /// symbol needs. out->split is 1 unless there are two visemes; a stress digit
+    /// symbol needs. out-\>split is 1 unless there are two visemes; a stress digit
     /// (strip-stress tables) applies to vowels only.
     pub fn emolip_lang_lookup(
         lang: *const emolip_lang,
@@ -551,7 +552,7 @@ extern "C" {
 
     pub fn emolip_emotion_from_name(out: *mut *mut emolip_emotion, name: *const c_char) -> c_int;
 
-    /// A new emotion from matrix[row * 7 + column]. Every value must be finite
+    /// A new emotion from matrix\[row \* 7 + column\]. Every value must be finite
     /// and every column must sum to 1 (within 1e-6); err names the first column
     /// that does not. name (may be NULL: "custom") is copied.
     pub fn emolip_emotion_from_matrix(
@@ -583,7 +584,7 @@ extern "C" {
 
     pub fn emolip_emotion_name(emotion: *const emolip_emotion) -> *const c_char;
 
-    /// Copies the matrix into out[row * 7 + column].
+    /// Copies the matrix into out\[row \* 7 + column\].
     pub fn emolip_emotion_matrix(emotion: *const emolip_emotion, out: *mut c_double) -> c_int;
 
     /// Sizes of the plain structs, for bindings to check their layouts.
@@ -640,7 +641,7 @@ extern "C" {
         stress: i32,
     ) -> c_int;
 
-    /// Pushes n phonemes; stops at the first one rejected. *accepted (may be
+    /// Pushes n phonemes; stops at the first one rejected. \*accepted (may be
     /// NULL) is the number pushed.
     pub fn emolip_session_push_n(
         s: *mut emolip_session,
@@ -652,13 +653,13 @@ extern "C" {
     /// Ends the utterance: every frame becomes available.
     pub fn emolip_session_finish(s: *mut emolip_session) -> c_int;
 
-    /// Pulls the next frame into *out: EMOLIP_OK, or EMOLIP_AGAIN when no frame
+    /// Pulls the next frame into \*out: EMOLIP_OK, or EMOLIP_AGAIN when no frame
     /// is ready before more input, or EMOLIP_DONE after the last frame of a
     /// finished utterance. A frame is released as soon as no phoneme that may
     /// still be pushed can change it.
     pub fn emolip_session_pull(s: *mut emolip_session, out: *mut emolip_frame) -> c_int;
 
-    /// Pulls up to cap frames into out[0 .. *count - 1]: EMOLIP_OK if *count > 0,
+    /// Pulls up to cap frames into out\[0 .. \*count - 1\]: EMOLIP_OK if \*count \> 0,
     /// otherwise EMOLIP_AGAIN or EMOLIP_DONE.
     pub fn emolip_session_pull_n(
         s: *mut emolip_session,
@@ -686,9 +687,9 @@ extern "C" {
 
     /// Writes the header of a file in format into buf (cap bytes, NUL-terminated
     /// when it fits). For .fap: "2.1 name fps nframes" (name one token of
-    /// [A-Za-z0-9._-], fps 1..1000 whole, nframes >= 0). For CSV the header line
-    /// (name, fps and nframes unused). *len (may be NULL) is the length the text
-    /// needs without its NUL; ERR_BUFFER if cap <= that length.
+    /// \[A-Za-z0-9._-\], fps 1..1000 whole, nframes \>= 0). For CSV the header line
+    /// (name, fps and nframes unused). \*len (may be NULL) is the length the text
+    /// needs without its NUL; ERR_BUFFER if cap \<= that length.
     pub fn emolip_format_header(
         format: c_int,
         name: *const c_char,

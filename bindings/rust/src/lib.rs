@@ -120,7 +120,9 @@ pub enum EmotionId {
 impl EmotionId {
     /// `"neutral"` ... `"sadness"`.
     pub fn name(self) -> &'static str {
-        ["neutral", "joy", "surprise", "fear", "anger", "disgust", "sadness"][self as usize]
+        [
+            "neutral", "joy", "surprise", "fear", "anger", "disgust", "sadness",
+        ][self as usize]
     }
 }
 
@@ -133,7 +135,12 @@ impl std::str::FromStr for EmotionId {
             .iter()
             .copied()
             .find(|e| e.name().eq_ignore_ascii_case(s))
-            .ok_or_else(|| Error::new(ffi::EMOLIP_ERR_NOT_FOUND, format!("no recorded emotion {s:?}")))
+            .ok_or_else(|| {
+                Error::new(
+                    ffi::EMOLIP_ERR_NOT_FOUND,
+                    format!("no recorded emotion {s:?}"),
+                )
+            })
     }
 }
 
@@ -204,3 +211,8 @@ pub enum Stress {
     /// Stressed.
     Yes = ffi::EMOLIP_STRESS_YES,
 }
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

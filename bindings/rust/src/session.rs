@@ -128,7 +128,10 @@ impl fmt::Debug for Frame {
             .field("time", &self.raw.time)
             .field("phoneme", &self.phoneme())
             .field("lips", &self.raw.lip)
-            .field("driven_faps", &self.raw.mask.iter().filter(|&&m| m != 0).count())
+            .field(
+                "driven_faps",
+                &self.raw.mask.iter().filter(|&&m| m != 0).count(),
+            )
             .finish()
     }
 }
@@ -170,7 +173,12 @@ impl PhonemeInfo {
     }
 
     fn from_raw(r: &ffi::emolip_phoneme_info) -> PhonemeInfo {
-        let bytes: Vec<u8> = r.symbol.iter().take_while(|&&c| c != 0).map(|&c| c as u8).collect();
+        let bytes: Vec<u8> = r
+            .symbol
+            .iter()
+            .take_while(|&&c| c != 0)
+            .map(|&c| c as u8)
+            .collect();
         let n = r.ntargets.clamp(0, ffi::EMOLIP_MAX_TARGETS) as usize;
         let opt = |v: i32| usize::try_from(v).ok();
         let kind = Kind::from_raw(r.kind).unwrap_or(Kind::Pause);
@@ -194,7 +202,9 @@ impl PhonemeInfo {
             },
             rate_factor: r.rate_factor,
             targets: std::array::from_fn(|p| {
-                (0..n).map(|j| (r.target_time[p][j], r.target_value[p][j])).collect()
+                (0..n)
+                    .map(|j| (r.target_time[p][j], r.target_value[p][j]))
+                    .collect()
             }),
         }
     }
@@ -259,7 +269,10 @@ impl<'db> Session<'db> {
         }
         // SAFETY: a valid session; the text is copied at once.
         let text = owned(unsafe { ffi::emolip_session_last_error(self.ptr.as_ptr()) });
-        Err(Error::new(status, if text.is_empty() { what() } else { text }))
+        Err(Error::new(
+            status,
+            if text.is_empty() { what() } else { text },
+        ))
     }
 
     /// Sets a setting (before the first push, or after [`reset`](Self::reset)).
@@ -287,7 +300,8 @@ impl<'db> Session<'db> {
     /// The emotion of the targets (copied: `emotion` need not outlive the session).
     pub fn set_emotion(&mut self, emotion: &Emotion) -> Result<&mut Self> {
         // SAFETY: valid handles; the emotion is copied, not kept.
-        let status = unsafe { ffi::emolip_session_set_emotion(self.ptr.as_ptr(), emotion.as_ptr()) };
+        let status =
+            unsafe { ffi::emolip_session_set_emotion(self.ptr.as_ptr(), emotion.as_ptr()) };
         self.check(status, || format!("emotion {}", emotion.name()))?;
         Ok(self)
     }
@@ -345,8 +359,9 @@ impl<'db> Session<'db> {
     pub fn push_with_stress(&mut self, symbol: &str, duration: f64, stress: Stress) -> Result<()> {
         let c = cstring(symbol, "symbol")?;
         // SAFETY: a valid session and C string (borrowed for the call).
-        let status =
-            unsafe { ffi::emolip_session_push(self.ptr.as_ptr(), c.as_ptr(), duration, stress as i32) };
+        let status = unsafe {
+            ffi::emolip_session_push(self.ptr.as_ptr(), c.as_ptr(), duration, stress as i32)
+        };
         self.check(status, || format!("phoneme {symbol:?} ({duration} s)"))?;
         Ok(())
     }
@@ -426,7 +441,9 @@ impl<'db> Session<'db> {
                 return Ok(None);
             }
         }
-        let frame = Frame { raw: self.buf[self.pos] };
+        let frame = Frame {
+            raw: self.buf[self.pos],
+        };
         self.pos += 1;
         Ok(Some(frame))
     }
@@ -434,7 +451,10 @@ impl<'db> Session<'db> {
     /// An iterator over the frames that are ready now; it ends when more
     /// input is needed or the utterance has ended.
     pub fn frames(&mut self) -> Frames<'_, 'db> {
-        Frames { session: self }
+        Frames {
+            session: self,
+            failed: false,
+        }
     }
 
     /// True once every frame of a finished utterance has been pulled.
@@ -521,22 +541,39 @@ impl fmt::Debug for Session<'_> {
     }
 }
 
-/// The frames that are ready now ([`Session::frames`]).
+/// The frames that are ready now ([`Session::frames`]). After an error it
+/// yields nothing more.
 pub struct Frames<'s, 'db> {
     session: &'s mut Session<'db>,
+    failed: bool,
 }
 
 impl Iterator for Frames<'_, '_> {
     type Item = Result<Frame>;
 
     fn next(&mut self) -> Option<Result<Frame>> {
-        self.session.pull().transpose()
+        if self.failed {
+            return None;
+        }
+        let next = self.session.pull().transpose();
+        self.failed = matches!(next, Some(Err(_)));
+        next
     }
 }
 
+impl std::iter::FusedIterator for Frames<'_, '_> {}
+
 impl Lip {
     /// Every parameter, in array order.
-    pub const ALL: [Lip; NLIPS] = [Lip::Ulh, Lip::Llh, Lip::Jaw, Lip::Lw, Lip::Up, Lip::Lp, Lip::Lc];
+    pub const ALL: [Lip; NLIPS] = [
+        Lip::Ulh,
+        Lip::Llh,
+        Lip::Jaw,
+        Lip::Lw,
+        Lip::Up,
+        Lip::Lp,
+        Lip::Lc,
+    ];
 }
 
 impl EmotionId {

@@ -29,7 +29,10 @@ fn durations(ends: &[(&'static str, f64)]) -> Vec<(&'static str, f64)> {
 }
 
 fn data() -> (Database, Language) {
-    (Database::load_default().expect("default database"), Language::named("it").expect("it"))
+    (
+        Database::load_default().expect("default database"),
+        Language::named("it").expect("it"),
+    )
 }
 
 fn assert_send_sync<T: Send + Sync>() {}
@@ -47,10 +50,22 @@ fn handles_are_send_and_sync() {
 fn struct_sizes_match_the_library() {
     // SAFETY: plain functions without arguments.
     unsafe {
-        assert_eq!(ffi::emolip_frame_size(), std::mem::size_of::<ffi::emolip_frame>());
-        assert_eq!(ffi::emolip_phoneme_size(), std::mem::size_of::<ffi::emolip_phoneme>());
-        assert_eq!(ffi::emolip_phoneme_info_size(), std::mem::size_of::<ffi::emolip_phoneme_info>());
-        assert_eq!(ffi::emolip_lookup_size(), std::mem::size_of::<ffi::emolip_lookup>());
+        assert_eq!(
+            ffi::emolip_frame_size(),
+            std::mem::size_of::<ffi::emolip_frame>()
+        );
+        assert_eq!(
+            ffi::emolip_phoneme_size(),
+            std::mem::size_of::<ffi::emolip_phoneme>()
+        );
+        assert_eq!(
+            ffi::emolip_phoneme_info_size(),
+            std::mem::size_of::<ffi::emolip_phoneme_info>()
+        );
+        assert_eq!(
+            ffi::emolip_lookup_size(),
+            std::mem::size_of::<ffi::emolip_lookup>()
+        );
     }
     assert_eq!(emolip::library_version(), ffi::EMOLIP_VERSION_STRING);
     assert_eq!(env!("CARGO_PKG_VERSION"), ffi::EMOLIP_VERSION_STRING);
@@ -66,9 +81,15 @@ fn database_introspection() {
     assert_eq!(db.visemes().count(), db.viseme_count());
     assert!(db.has_emotion(EmotionId::Joy));
     assert!(!db.contexts().is_empty());
-    let (t, _v) = db.target(EmotionId::Neutral, a.index, 1, Lip::Llh, 0).expect("target");
+    let (t, _v) = db
+        .target(EmotionId::Neutral, a.index, 1, Lip::Llh, 0)
+        .expect("target");
     assert!((0.0..=1.0).contains(&t));
-    assert!(db.duration(EmotionId::Neutral, a.index, 1).expect("duration") > 0.0);
+    assert!(
+        db.duration(EmotionId::Neutral, a.index, 1)
+            .expect("duration")
+            > 0.0
+    );
     assert!(db.default_fapu().mw0 > 0.0);
     assert_eq!(it.name(), "it");
     assert!(it.symbols().any(|s| s == "a1"));
@@ -136,16 +157,29 @@ fn settings_change_the_frames() {
     let mut neutral = Session::new(&db, &it).expect("session");
     let a = neutral.synthesize(&phonemes).expect("frames");
     let mut joy = Session::new(&db, &it).expect("session");
-    joy.set_emotion(&Emotion::recorded(EmotionId::Joy).expect("joy")).expect("emotion");
-    joy.set_tension(1.0).expect("tension").set_fps(50.0).expect("fps");
+    joy.set_emotion(&Emotion::recorded(EmotionId::Joy).expect("joy"))
+        .expect("emotion");
+    joy.set_tension(1.0)
+        .expect("tension")
+        .set_fps(50.0)
+        .expect("fps");
     assert_eq!(joy.get(Param::Fps).expect("fps"), 50.0);
     let b = joy.synthesize(&phonemes).expect("frames");
     assert!(b.len() > a.len());
-    let err = joy.set_fps(30.0).expect_err("settings are fixed once phonemes are pushed");
+    let err = joy
+        .set_fps(30.0)
+        .expect_err("settings are fixed once phonemes are pushed");
     assert_eq!(err.kind(), ErrorKind::State);
     joy.reset().expect("reset");
-    assert_eq!(joy.get(Param::Fps).expect("fps"), 50.0, "reset keeps the settings");
-    assert_eq!(joy.set_fps(0.0).expect_err("out of range").kind(), ErrorKind::Range);
+    assert_eq!(
+        joy.get(Param::Fps).expect("fps"),
+        50.0,
+        "reset keeps the settings"
+    );
+    assert_eq!(
+        joy.set_fps(0.0).expect_err("out of range").kind(),
+        ErrorKind::Range
+    );
     let err = joy.set(Param::Tension, f64::NAN).expect_err("NaN");
     assert_eq!(err.kind(), ErrorKind::Range);
 }
@@ -175,7 +209,8 @@ fn unknown_symbols_fall_back_with_a_warning() {
     let (db, it) = data();
     let mut s = Session::new(&db, &it).expect("session");
     s.push("#", 0.2).expect("push");
-    s.push_with_stress("qq", 0.1, Stress::Yes).expect("unknown symbols are not errors");
+    s.push_with_stress("qq", 0.1, Stress::Yes)
+        .expect("unknown symbols are not errors");
     assert_eq!(s.fallbacks(), 1);
     assert!(!s.last_warning().is_empty());
     let err = s.push("a\0b", 0.1).expect_err("NUL");
@@ -189,14 +224,20 @@ fn emotions() {
     let joy = Emotion::named("joy").expect("joy");
     assert_eq!(joy.name(), "joy");
     assert_eq!(joy.matrix()[EmotionId::Joy as usize], [1.0; 7]);
-    let half = Emotion::mix("half", &[(EmotionId::Neutral, 0.5), (EmotionId::Joy, 0.5)])
-        .expect("mix");
+    let half =
+        Emotion::mix("half", &[(EmotionId::Neutral, 0.5), (EmotionId::Joy, 0.5)]).expect("mix");
     assert_eq!(half.matrix()[0][3], 0.5);
     let bad = Emotion::from_matrix("bad", &[[1.0; 7]; 7]).expect_err("columns sum to 7");
     assert_eq!(bad.kind(), ErrorKind::Range);
     assert!(Emotion::named("light-joy").is_ok(), "a shipped matrix");
-    assert_eq!(Emotion::named("nope").expect_err("none").kind(), ErrorKind::NotFound);
-    assert_eq!("Sadness".parse::<EmotionId>().expect("parse"), EmotionId::Sadness);
+    assert_eq!(
+        Emotion::named("nope").expect_err("none").kind(),
+        ErrorKind::NotFound
+    );
+    assert_eq!(
+        "Sadness".parse::<EmotionId>().expect("parse"),
+        EmotionId::Sadness
+    );
 }
 
 #[test]
@@ -215,7 +256,10 @@ fn loader_errors_name_the_file_and_line() {
 fn one_database_many_threads() {
     let (db, it) = data();
     let phonemes = durations(&MOSTRA);
-    let reference = Session::new(&db, &it).expect("session").synthesize(&phonemes).expect("frames");
+    let reference = Session::new(&db, &it)
+        .expect("session")
+        .synthesize(&phonemes)
+        .expect("frames");
     std::thread::scope(|scope| {
         let handles: Vec<_> = (0..4)
             .map(|_| {
@@ -228,7 +272,10 @@ fn one_database_many_threads() {
         for h in handles {
             let frames = h.join().expect("thread");
             assert_eq!(frames.len(), reference.len());
-            assert!(frames.iter().zip(&reference).all(|(a, b)| a.lips() == b.lips()));
+            assert!(frames
+                .iter()
+                .zip(&reference)
+                .all(|(a, b)| a.lips() == b.lips()));
         }
     });
 }

@@ -1,0 +1,35 @@
+# cli.cmake: the tests of the emolip program (included by tests/CMakeLists.txt).
+#
+#   cli           tests/cli/test_cli.py: commands, options, every input format
+#                 (round trips and malformed files), every output format (an
+#                 independent .fap reader), plot, info, check
+#   cli_festival  the same script's Festival tests: say in Italian and English,
+#                 "mostra" said equals "mostra" synthesized from its segments,
+#                 standard input, --wav; reported as skipped without festival
+#
+# Both run on the source tree's data (EMOLIP_DATA_DIR), never on an installed
+# copy, so that they test the data they were written against.
+
+if(NOT TARGET emolip_cli)
+  return()
+endif()
+
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(NOT Python3_Interpreter_FOUND)
+  message(STATUS "emolip: no Python 3; the CLI tests are not registered")
+  return()
+endif()
+
+set(EMOLIP_CLI_TEST ${CMAKE_CURRENT_LIST_DIR}/cli/test_cli.py)
+
+add_test(NAME cli
+  COMMAND ${Python3_EXECUTABLE} ${EMOLIP_CLI_TEST} $<TARGET_FILE:emolip_cli> core)
+add_test(NAME cli_festival
+  COMMAND ${Python3_EXECUTABLE} ${EMOLIP_CLI_TEST} $<TARGET_FILE:emolip_cli>
+          festival)
+set_tests_properties(cli cli_festival PROPERTIES
+  ENVIRONMENT "EMOLIP_DATA_DIR=${PROJECT_SOURCE_DIR}"
+  LABELS cli
+  TIMEOUT 600)
+set_tests_properties(cli_festival PROPERTIES
+  SKIP_REGULAR_EXPRESSION "skipping the Festival tests")

@@ -1,0 +1,770 @@
+#!/usr/bin/env python3
+"""Tests of the emolip command-line program.
+
+Usage: test_cli.py EMOLIP_BINARY [core|festival] [unittest arguments...]
+
+The binary may also come from $EMOLIP_CLI. "core" runs every test but the
+Festival ones, "festival" only those (they skip when festival is not on
+PATH); without either, everything runs. The data directory is
+$EMOLIP_DATA_DIR, else the source tree holding this file.
+
+The .fap checks use a reader written here from the rules of the format, not
+the program's writer: 68 mask flags, a one-token name, integer fps and
+values, frames numbered from 0 and contiguous, nframes exact, FAP 1 and 2
+never masked.
+"""
+
+import csv
+import io
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+import wave
+import xml.etree.ElementTree as ET
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE = os.path.dirname(os.path.dirname(HERE))
+BINARY = None  # set in main()
+SVG = "{http://www.w3.org/2000/svg}"
+
+MOSTRA = [("#", 300.0), ("m", 63.2), ("o1", 98.2), ("s", 78.6), ("t", 83.7),
+          ("r", 36.9), ("a", 71.8), ("#", 400.0)]
+MOSTRA_FILES = ["mostra.segs", "mostra.lab", "mostra-htk.lab", "mostra.pho",
+                "mostra.tsv", "mostra.TextGrid", "mostra-short.TextGrid"]
+LIPS = ["ULH", "LLH", "JAW", "LW", "UP", "LP", "LC"]
+
+
+def data_dir():
+    return os.environ.get("EMOLIP_DATA_DIR") or SOURCE
+
+
+def run(args, stdin=None, env=None, cwd=None):
+    """Runs the program; returns (status, stdout bytes, stderr text)."""
+    full_env = dict(os.environ)
+    full_env.setdefault("EMOLIP_DATA_DIR", data_dir())
+    if env:
+        full_env.update(env)
+    p = subprocess.run([BINARY] + list(args), input=stdin,
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                       env=full_env, cwd=cwd, timeout=120)
+    return p.returncode, p.stdout, p.stderr.decode("utf-8", "replace")
+
+
+def case(name):
+    return os.path.join(HERE, name)
+
+
+def header_version():
+    with open(os.path.join(SOURCE, "include", "emolip.h")) as f:
+        m = re.search(r'#define EMOLIP_VERSION_STRING "([^"]+)"', f.read())
+    return m.group(1)
+
+
+# ---- an independent .fap reader ----
+
+class FapError(Exception):
+    pass
+
+
+def read_fap(text):
+    """Parses an ASCII .fap 2.1 file and checks it against what players
+    require. Returns (name, fps, frames), frames a list of {fap: value}."""
+    if isinstance(text, bytes):
+        text = text.decode("ascii")
+    lines = [l.rstrip("\r") for l in text.split("\n")]
+    if lines and lines[-1] == "":
+        lines.pop()
+    lines = [l for l in lines if not l.startswith("#")]
+    if not lines:
+        raise FapError("empty file")
+    head = lines[0].split(" ")
+    if len(head) != 4 or head[0] != "2.1":
+        raise FapError("header is not '2.1 NAME FPS NFRAMES': %r" % lines[0])
+    name, fps_text, n_text = head[1:]
+    if not re.fullmatch(r"[A-Za-z0-9._-]+", name):
+        raise FapError("name %r is not one token" % name)
+    if not re.fullmatch(r"[0-9]+", fps_text) or not 1 <= int(fps_text) <= 1000:
+        raise FapError("fps %r is not an integer from 1 to 1000" % fps_text)
+    if not re.fullmatch(r"[0-9]+", n_text):
+        raise FapError("nframes %r is not an integer" % n_text)
+    nframes = int(n_text)
+    body = lines[1:]
+    if len(body) != 2 * nframes:
+        raise FapError("header says %d frames, file has %d lines of frames"
+                       % (nframes, len(body)))
+    frames = []
+    for i in range(nframes):
+        mask = body[2 * i].split(" ")
+        if len(mask) != 68 or any(m not in ("0", "1") for m in mask):
+            raise FapError("frame %d: mask is not 68 flags" % i)
+        if mask[0] != "0" or mask[1] != "0":
+            raise FapError("frame %d: FAP 1 or 2 masked" % i)
+        values = body[2 * i + 1].split(" ")
+        if not all(re.fullmatch(r"-?[0-9]+", v) for v in values):
+            raise FapError("frame %d: values are not integers" % i)
+        if int(values[0]) != i:
+            raise FapError("frame numbered %s, expected %d" % (values[0], i))
+        masked = [k + 1 for k, m in enumerate(mask) if m == "1"]
+        if len(values) - 1 != len(masked):
+            raise FapError("frame %d: %d values for %d masked FAPs"
+                           % (i, len(values) - 1, len(masked)))
+        frames.append(dict(zip(masked, (int(v) for v in values[1:]))))
+    return name, int(fps_text), frames
+
+
+class Base(unittest.TestCase):
+    def setUp(self):
+        self._tmp = tempfile.TemporaryDirectory(prefix="emolip-test-")
+        self.tmp = self._tmp.name
+
+    def tearDown(self):
+        self._tmp.cleanup()
+
+    def path(self, name):
+        return os.path.join(self.tmp, name)
+
+    def write(self, name, content, mode="w", encoding="utf-8"):
+        p = self.path(name)
+        if "b" in mode:
+            with open(p, mode) as f:
+                f.write(content)
+        else:
+            with open(p, mode, encoding=encoding, newline="") as f:
+                f.write(content)
+        return p
+
+    def ok(self, args, stdin=None, env=None):
+        status, out, err = run(args, stdin, env)
+        self.assertEqual(status, 0, "emolip %s failed:\n%s" % (args, err))
+        return out, err
+
+    def fails(self, args, status=2, stdin=None, env=None):
+        got, out, err = run(args, stdin, env)
+        self.assertEqual(got, status, "emolip %s: status %d, stderr:\n%s"
+                         % (args, got, err))
+        return err
+
+
+# ---- the program ----
+
+class ProgramTests(Base):
+    def test_version_matches_header(self):
+        out, _ = self.ok(["--version"])
+        first = out.decode().splitlines()[0]
+        self.assertEqual(first, "emolip " + header_version())
+
+    def test_help(self):
+        out, _ = self.ok(["--help"])
+        for command in ("say", "synth", "plot", "info", "check"):
+            self.assertIn(command, out.decode())
+
+    def test_command_help(self):
+        for command in ("say", "synth", "plot", "info", "check"):
+            out, _ = self.ok([command, "--help"])
+            text = out.decode()
+            self.assertTrue(text.startswith("Usage: emolip " + command), text)
+            self.assertIn("--help", text)
+        out, _ = self.ok(["synth", "--help"])
+        for opt in ("--db", "--lang", "--emotion", "--tension",
+                    "--articulation", "--rate", "--fps", "--fapu", "--format",
+                    "--no-coarticulation", "--name", "--in-format", "--tier"):
+            self.assertIn(opt, out.decode())
+        out, _ = self.ok(["help", "plot"])
+        self.assertIn("--compare", out.decode())
+
+    def test_usage_errors(self):
+        self.assertIn("Usage", self.fails([]))
+        self.assertIn("'frobnicate' is not a command", self.fails(["frobnicate"]))
+        err = self.fails(["synth", "--no-such-option", case("mostra.tsv")])
+        self.assertIn("emolip: unknown option '--no-such-option'", err)
+        self.assertIn("needs a value", self.fails(["synth", "--fps"]))
+        self.assertIn("--fps", self.fails(["synth", "--fps", "0",
+                                           case("mostra.tsv")]))
+        self.assertIn("--fps", self.fails(["synth", "--fps", "12.5",
+                                           case("mostra.tsv")]))
+        self.assertIn("--tension", self.fails(["synth", "--tension", "huge",
+                                               case("mostra.tsv")]))
+        self.assertIn("--tension", self.fails(["synth", "--tension", "1.5",
+                                               case("mostra.tsv")]))
+        self.assertIn("--rate", self.fails(["synth", "--rate", "fast",
+                                            case("mostra.tsv")]))
+        self.assertIn("--fapu", self.fails(["synth", "--fapu", "30,50",
+                                            case("mostra.tsv")]))
+        self.assertIn("--format", self.fails(["synth", "--format", "xml",
+                                              case("mostra.tsv")]))
+        self.assertIn("not an option of this command",
+                      self.fails(["info", "--wav", "x.wav"]))
+        self.assertIn("no input file", self.fails(["synth"]))
+
+    def test_option_forms(self):
+        a, _ = self.ok(["synth", "--fps=50", "-o", "-", case("mostra.tsv")])
+        b, _ = self.ok(["synth", "--fps", "50", case("mostra.tsv")])
+        self.assertEqual(a, b)
+        c, _ = self.ok(["synth", "--fps", "50", "--", case("mostra.tsv")])
+        self.assertEqual(a, c)
+
+
+# ---- input formats ----
+
+class InputFormatTests(Base):
+    def synth(self, *args, stdin=None):
+        out, _ = self.ok(["synth"] + list(args), stdin=stdin)
+        return out
+
+    def test_all_formats_give_the_same_frames(self):
+        reference = self.synth(case("mostra.segs"))
+        read_fap(reference)
+        for name in MOSTRA_FILES[1:]:
+            with self.subTest(file=name):
+                self.assertEqual(self.synth(case(name)), reference)
+
+    def test_round_trip_csv_and_json(self):
+        for fmt in ("csv", "json", "targets"):
+            reference = self.synth("--format", fmt, case("mostra.segs"))
+            for name in MOSTRA_FILES[1:]:
+                with self.subTest(file=name, format=fmt):
+                    self.assertEqual(
+                        self.synth("--format", fmt, case(name)), reference)
+
+    def test_generated_formats_match(self):
+        """Files written from the phoneme list in each format agree too."""
+        end, segs, lab, pho, tsv = 0.0, ["#"], [], [], []
+        for sym, ms in MOSTRA:
+            start, end = end, end + ms / 1000.0
+            segs.append("%.4f 100 %s" % (end, sym))
+            lab.append("%.4f %.4f %s" % (start, end, sym))
+            pho.append("%s %g" % ("_" if sym == "#" else sym, ms))
+            tsv.append("%s\t%g" % (sym, ms))
+        files = [self.write("gen.segs", "\n".join(segs) + "\n"),
+                 self.write("gen.lab", "\n".join(lab) + "\n"),
+                 self.write("gen.pho", "\n".join(pho) + "\n"),
+                 self.write("gen.tsv", "\n".join(tsv) + "\n")]
+        reference = self.synth(case("mostra.segs"))
+        for f in files:
+            with self.subTest(file=os.path.basename(f)):
+                self.assertEqual(self.synth(f), reference)
+
+    def test_line_endings_bom_and_utf16(self):
+        reference = self.synth(case("mostra.TextGrid"))
+        with open(case("mostra.TextGrid"), encoding="utf-8") as f:
+            text = f.read()
+        crlf = self.write("crlf.TextGrid", text.replace("\n", "\r\n"))
+        bom = self.write("bom.TextGrid", "\ufeff" + text)
+        utf16 = self.write("utf16.TextGrid", text, encoding="utf-16")
+        for f in (crlf, bom, utf16):
+            with self.subTest(file=os.path.basename(f)):
+                self.assertEqual(self.synth(f), reference)
+        with open(case("mostra.segs")) as f:
+            segs = f.read()
+        self.assertEqual(self.synth(self.write("crlf.segs",
+                                               segs.replace("\n", "\r\n"))),
+                         self.synth(case("mostra.segs")))
+
+    def test_standard_input(self):
+        reference = self.synth(case("mostra.tsv"))
+        with open(case("mostra.tsv"), "rb") as f:
+            data = f.read()
+        self.assertEqual(self.synth("--in-format", "tsv", "-", stdin=data),
+                         reference)
+        # A TextGrid and Festival segments are recognised by their contents.
+        for name in ("mostra.TextGrid", "mostra.segs"):
+            with open(case(name), "rb") as f:
+                self.assertEqual(self.synth("-", stdin=f.read()), reference)
+        err = self.fails(["synth", "-"], stdin=b"m\t60\n")
+        self.assertIn("--in-format", err)
+
+    def test_in_format_overrides_extension(self):
+        p = self.path("mostra.txt")
+        shutil.copy(case("mostra.pho"), p)
+        self.assertIn("cannot tell the input format", self.fails(["synth", p]))
+        self.assertEqual(self.synth("--in-format", "pho", p),
+                         self.synth(case("mostra.pho")))
+
+    def test_gaps_in_labels_are_silence(self):
+        gap = self.write("gap.lab", "0.3000 0.3632 m\n0.3632 0.4614 o1\n"
+                         "0.5000 0.5400 s\n")
+        tsv = self.write("gap.tsv", "#\t300\nm\t63.2\no1\t98.2\n#\t38.6\n"
+                         "s\t40\n")
+        self.assertEqual(self.synth(gap), self.synth(tsv))
+
+    def test_textgrid_tier_choice(self):
+        words = self.synth("--tier", "words", case("mostra.TextGrid"))
+        self.assertNotEqual(words, self.synth(case("mostra.TextGrid")))
+        self.assertEqual(self.synth("--tier", "phones", case("mostra.TextGrid")),
+                         self.synth(case("mostra.TextGrid")))
+        err = self.fails(["synth", "--tier", "nope", case("mostra.TextGrid")])
+        self.assertIn("no tier named 'nope'", err)
+        self.assertIn("'phones'", err)
+        # Without a phone-like name, the last interval tier is taken.
+        with open(case("mostra.TextGrid")) as f:
+            renamed = f.read().replace('"phones"', '"tier2"')
+        self.assertEqual(self.synth(self.write("renamed.TextGrid", renamed)),
+                         self.synth(case("mostra.TextGrid")))
+
+
+class MalformedInputTests(Base):
+    """Each malformed input is rejected with its line number and exit 2."""
+
+    CASES = [
+        ("segs", "#\n0.3000 100 #\n0.2000 100 m\n", 3),
+        ("segs", "#\n0.3000 100\n", 2),
+        ("segs", "#\n0.3000 100 # extra\n", 2),
+        ("segs", "#\nabc 100 m\n", 2),
+        ("segs", "#\n0.3 1x0 m\n", 2),
+        ("segs", "separator ;\nnfields 1\n0.3000 100 m\n", 1),
+        ("segs", "#\n0.3000 100 mmmmmmmmmmmmmmmmmmmmmmmmmmmmmmmmmmm\n", 2),
+        ("lab", "0 0.3 #\n0.2 0.5 a\n", 2),
+        ("lab", "0 0.3 #\n0.3 0.2 a\n", 2),
+        ("lab", "0 0.3 #\n0.3 a\n", 2),
+        ("lab", "0 0.3 #\n\n0.3 x a\n", 3),
+        ("lab", "#!MLF!#\n", 1),
+        ("pho", "_ 300\na 100 50\n", 2),
+        ("pho", "_ 300\na\n", 2),
+        ("pho", "; comment\n_ fast\n", 2),
+        ("pho", "_ 300\na 100 150 120\n", 2),
+        ("pho", "_ 300\na 100 50 -3\n", 2),
+        ("pho", "_ -300\n", 1),
+        ("tsv", "a\t100\nb\t-5\n", 2),
+        ("tsv", "a\t100\nb\t100\tx\n", 2),
+        ("tsv", "a\t100\nb\n", 2),
+        ("tsv", "# comment\na\tlong\n", 2),
+        ("TextGrid", 'File type = "ooTextFile"\nObject class = "Sound"\n', 2),
+        ("TextGrid", 'File type = "ooTextFile"\nObject class = "TextGrid"\n'
+         "xmin = 0\nxmax = 1\ntiers? <exists>\nsize = 1\nitem []:\n"
+         '  item [1]:\n    class = "IntervalTier"\n    name = "phones"\n'
+         "    xmin = 0\n    xmax = 1\n    intervals: size = 2\n"
+         '    intervals [1]:\n      xmin = 0\n      xmax = 0.5\n'
+         '      text = "a"\n', 17),
+        ("TextGrid", 'File type = "ooTextFile"\nObject class = "TextGrid"\n'
+         '0\n1\n<exists>\n1\n"IntervalTier"\n"phones"\n0\n1\n2\n'
+         '0\n0.6\n"a"\n0.5\n1\n"m"\n', 15),
+        ("TextGrid", 'File type = "ooTextFile"\nObject class = "TextGrid"\n'
+         '0\n1\n<exists>\n1\n"IntervalTier"\n"phones"\n0\n1\n1\n'
+         '0\n1\n"a b"\n', 14),
+        ("TextGrid", 'File type = "ooTextFile"\nObject class = "TextGrid"\n'
+         '0\n1\n<exists>\n1\n"IntervalTier"\n"phones"\n0\n1\n1\n'
+         '0\n1\n"never closed\n', 14),
+        ("TextGrid", 'File type = "ooTextFile"\nObject class = "TextGrid"\n'
+         '0\n1\n<exists>\n1\n"IntervalTier"\n"phones"\n0\n1\n1.5\n', 11),
+    ]
+
+    def test_malformed_inputs(self):
+        for i, (ext, content, line) in enumerate(self.CASES):
+            name = "bad%d.%s" % (i, ext)
+            p = self.write(name, content)
+            with self.subTest(case=i, ext=ext):
+                status, out, err = run(["synth", p])
+                self.assertEqual(status, 2, err)
+                self.assertRegex(err, r"^emolip: %s:%d: \S" %
+                                 (re.escape(p), line))
+                self.assertEqual(out, b"")
+
+    def test_binary_and_empty_inputs(self):
+        p = self.write("nul.tsv", b"a\t100\n\x00\x01\n", mode="wb")
+        self.assertIn("%s:2: NUL byte" % p, self.fails(["synth", p]))
+        p = self.write("empty.tsv", "# nothing\n")
+        self.assertIn("no phonemes", self.fails(["synth", p]))
+        self.assertIn("No such file", self.fails(["synth", self.path("none.lab")]))
+
+    def test_failed_run_leaves_no_output(self):
+        out = self.path("out.fap")
+        bad = self.write("bad.tsv", "a\t100\nb\t-1\n")
+        self.fails(["synth", "-o", out, bad])
+        self.assertFalse(os.path.exists(out))
+        # A good earlier output survives a bad input given later.
+        self.ok(["synth", "-o", out, case("mostra.tsv")])
+        with open(out, "rb") as f:
+            before = f.read()
+        self.fails(["synth", "-o", out, self.path("missing.tsv")])
+        with open(out, "rb") as f:
+            self.assertEqual(f.read(), before)
+
+
+class WarningTests(Base):
+    def test_unknown_phonemes_are_reported(self):
+        p = self.write("unknown.tsv", "#\t200\nzz\t80\na1\t120\nzz\t70\n"
+                       "qq\t60\n#\t200\n")
+        out, err = self.ok(["synth", p])
+        read_fap(out)
+        warnings = [l for l in err.splitlines() if "warning" in l]
+        self.assertEqual(len(warnings), 2, err)  # once per symbol
+        self.assertRegex(warnings[0], r"^emolip: warning: %s:2: .*zz"
+                         % re.escape(p))
+        self.assertRegex(warnings[1], r"^emolip: warning: %s:5: .*qq"
+                         % re.escape(p))
+        _, err = self.ok(["synth", "-q", p])
+        self.assertEqual(err, "")
+
+    def test_fallback_marked_in_targets(self):
+        p = self.write("unknown.tsv", "#\t200\nzz\t80\na1\t120\n#\t200\n")
+        out, _ = self.ok(["synth", "-q", "--format", "targets", p])
+        rows = list(csv.DictReader(io.StringIO(out.decode()), delimiter="\t"))
+        zz = [r for r in rows if r["symbol"] == "zz"]
+        a1 = [r for r in rows if r["symbol"] == "a1"]
+        self.assertTrue(zz and all(r["viseme"].endswith("*") for r in zz))
+        self.assertTrue(a1 and all(r["viseme"] == "a" for r in a1))
+
+
+# ---- output formats ----
+
+class OutputFormatTests(Base):
+    def test_fap_is_valid(self):
+        for args in ([], ["--fps", "10"], ["--fps", "1000"],
+                     ["--emotion", "joy"], ["--emotion", "light-joy"],
+                     ["--tension", "strong", "--articulation", "hyper"],
+                     ["--rate", "1.5"], ["--no-coarticulation"],
+                     ["--fapu", "30,50,51"]):
+            with self.subTest(args=args):
+                out, _ = self.ok(["synth"] + args + [case("mostra.segs")])
+                name, fps, frames = read_fap(out)
+                self.assertEqual(name, "emolip")
+                want = int(args[1]) if args[:1] == ["--fps"] else 25
+                self.assertEqual(fps, want)
+                # Frames cover the utterance (1.1324 s) and no more than a
+                # frame beyond its end.
+                self.assertGreaterEqual(len(frames), int(1.1324 * fps))
+                self.assertLessEqual(len(frames), int(1.1324 * fps) + 2)
+                self.assertTrue(any(v for f in frames for v in f.values()))
+
+    def test_settings_change_the_output(self):
+        base, _ = self.ok(["synth", case("mostra.segs")])
+        for args in (["--emotion", "joy"], ["--tension", "strong"],
+                     ["--articulation", "hyper"], ["--no-coarticulation"],
+                     ["--fapu", "40,60,51"]):
+            with self.subTest(args=args):
+                out, _ = self.ok(["synth"] + args + [case("mostra.segs")])
+                self.assertNotEqual(out, base)
+
+    def test_emotion_file_and_errors(self):
+        emo = os.path.join(data_dir(), "data", "emotions", "light-joy.emo")
+        if not os.path.exists(emo):
+            emo = os.path.join(data_dir(), "emotions", "light-joy.emo")
+        a, _ = self.ok(["synth", "--emotion", emo, case("mostra.segs")])
+        b, _ = self.ok(["synth", "--emotion", "light-joy", case("mostra.segs")])
+        self.assertEqual(a, b)
+        err = self.fails(["synth", "--emotion", "bliss", case("mostra.segs")])
+        self.assertIn("bliss", err)
+        bad = self.write("bad.emo", "emolip-emotion 1\nname bad\n"
+                         "neutral 1 1 1 0.5 1 1 1\n")
+        err = self.fails(["synth", "--emotion", bad, case("mostra.segs")])
+        self.assertIn("LW", err)
+
+    def test_fap_name(self):
+        self.ok(["synth", "-o", self.path("my take 1.fap"), case("mostra.tsv")])
+        with open(self.path("my take 1.fap")) as f:
+            name, _, _ = read_fap(f.read())
+        self.assertEqual(name, "my_take_1.fap")
+        out, _ = self.ok(["synth", "--name", "joy.fap", case("mostra.tsv")])
+        self.assertEqual(read_fap(out)[0], "joy.fap")
+        for bad in ("two words", "dir/x.fap", ""):
+            with self.subTest(name=bad):
+                self.assertIn("--name", self.fails(["synth", "--name", bad,
+                                                    case("mostra.tsv")]))
+
+    def test_format_from_extension(self):
+        for ext, check in ((".csv", lambda t: t.startswith("time,ULH")),
+                           (".json", lambda t: json.loads(t) is not None),
+                           (".tsv", lambda t: t.startswith("index\t")),
+                           (".fap", lambda t: t.startswith("2.1 "))):
+            p = self.path("out" + ext)
+            self.ok(["synth", "-o", p, case("mostra.tsv")])
+            with open(p) as f:
+                self.assertTrue(check(f.read()), ext)
+
+    def test_csv(self):
+        fap, _ = self.ok(["synth", case("mostra.segs")])
+        out, _ = self.ok(["synth", "--format", "csv", case("mostra.segs")])
+        text = out.decode()
+        rows = list(csv.reader(io.StringIO(text)))
+        self.assertEqual(rows[0], ["time"] + LIPS)
+        self.assertEqual(len(rows) - 1, len(read_fap(fap)[2]))
+        for i, row in enumerate(rows[1:]):
+            self.assertEqual(len(row), 8)
+            for cell in row:
+                self.assertRegex(cell, r"^-?[0-9]+\.[0-9]{4}$")
+            self.assertAlmostEqual(float(row[0]), i / 25.0, places=4)
+        # Frames start and end at rest.
+        self.assertTrue(all(float(c) == 0 for c in rows[1][1:]))
+        self.assertTrue(all(float(c) == 0 for c in rows[-1][1:]))
+
+    def test_json(self):
+        fap, _ = self.ok(["synth", case("mostra.segs")])
+        out, _ = self.ok(["synth", "--format", "json", case("mostra.segs")])
+        doc = json.loads(out)
+        _, fps, fap_frames = read_fap(fap)
+        self.assertEqual(doc["fps"], fps)
+        self.assertEqual(len(doc["frames"]), len(fap_frames))
+        for frame, values in zip(doc["frames"], fap_frames):
+            self.assertEqual({int(k): v for k, v in frame["fap"].items()},
+                             values)
+            self.assertEqual(sorted(frame["lip"]), sorted(LIPS))
+        phonemes = doc["phonemes"]
+        self.assertEqual([p["symbol"] for p in phonemes],
+                         [s for s, _ in MOSTRA])
+        self.assertEqual(phonemes[2]["visemes"], ["o"])
+        self.assertTrue(phonemes[2]["stressed"])
+        s = phonemes[3]
+        self.assertEqual(s["kind"], "consonant")
+        self.assertEqual(s["context"], ["o", "a"])
+        self.assertTrue(all(0 <= k <= 1 for k in s["k"].values()))
+        self.assertEqual(phonemes[0]["kind"], "pause")
+
+    def test_mostra_k_decreases(self):
+        """The paper's example: /o/ dominates s t r, less and less."""
+        out, _ = self.ok(["synth", "--format", "json", case("mostra.segs")])
+        ks = {p["symbol"]: p["k"]["UP"] for p in json.loads(out)["phonemes"]
+              if p["symbol"] in ("s", "t", "r")}
+        self.assertGreater(ks["s"], ks["t"])
+        self.assertGreater(ks["t"], ks["r"])
+
+    def test_targets(self):
+        out, _ = self.ok(["synth", "--format", "targets", case("mostra.segs")])
+        text = out.decode()
+        header = text.splitlines()[0].split("\t")
+        for col in ("index", "symbol", "viseme", "param", "time", "value", "k"):
+            self.assertIn(col, header)
+        rows = list(csv.DictReader(io.StringIO(text), delimiter="\t"))
+        self.assertTrue(rows)
+        for r in rows:
+            self.assertIn(r["param"], LIPS)
+            float(r["time"])
+            float(r["value"])
+        vowels = [r for r in rows if r["symbol"] == "o1"]
+        self.assertEqual(len(vowels), 7 * 3)
+        self.assertTrue(all(r["k"] == "" for r in vowels))
+        cons = [r for r in rows if r["symbol"] == "s"]
+        self.assertEqual(len(cons), 7)
+        self.assertTrue(all(0 <= float(r["k"]) <= 1 for r in cons))
+
+    def test_english(self):
+        out, _ = self.ok(["synth", "--lang", "en", case("good-morning.segs")])
+        self.assertGreater(len(read_fap(out)[2]), 25)
+
+    def test_several_inputs_make_one_timeline(self):
+        one, _ = self.ok(["synth", "--format", "csv", case("mostra.tsv")])
+        two, _ = self.ok(["synth", "--format", "csv", case("mostra.tsv"),
+                          case("mostra.lab")])
+        n1 = len(one.decode().splitlines()) - 1
+        n2 = len(two.decode().splitlines()) - 1
+        self.assertGreaterEqual(n2, 2 * n1 - 2)
+        out, _ = self.ok(["synth", case("mostra.tsv"), case("mostra.lab")])
+        read_fap(out)
+
+
+# ---- plot ----
+
+class PlotTests(Base):
+    def parse(self, path):
+        root = ET.parse(path).getroot()
+        self.assertEqual(root.tag, SVG + "svg")
+        return root
+
+    def test_plot(self):
+        p = self.path("mostra.svg")
+        self.ok(["plot", case("mostra.segs"), "-o", p])
+        root = self.parse(p)
+        paths = root.iter(SVG + "path")
+        params = [e.get("data-param") for e in paths
+                  if e.get("class") == "curve"]
+        self.assertEqual(sorted(params), sorted(LIPS + ["LO"]))
+        segments = [e for e in root.iter(SVG + "line")
+                    if e.get("class") == "segment"]
+        self.assertEqual(len(segments), len(MOSTRA) + 1)
+        labels = [e.text for e in root.iter(SVG + "text")
+                  if e.get("class") == "phoneme"]
+        self.assertEqual(labels, [s for s, _ in MOSTRA])
+        self.assertTrue(any(e.get("class") == "legend"
+                            for e in root.iter(SVG + "g")))
+        texts = [e.text for e in root.iter(SVG + "text")]
+        self.assertIn("time (s)", texts)
+        self.assertTrue(any(t and t.endswith(", mm") for t in texts))
+
+    def test_compare(self):
+        for args in (["--compare", "joy"],
+                     ["--compare-with", "tension=strong,articulation=hyper"],
+                     ["--compare-with", "fapu=30,50,51 emotion=disgust"]):
+            with self.subTest(args=args):
+                out, _ = self.ok(["plot"] + args + [case("mostra.segs")])
+                root = ET.fromstring(out)
+                curves = [e for e in root.iter(SVG + "path")
+                          if e.get("class") == "curve"]
+                self.assertEqual(len(curves), 16)
+                dashed = [e for e in curves if e.get("stroke-dasharray")]
+                self.assertEqual(len(dashed), 8)
+                self.assertEqual({e.get("data-run") for e in dashed}, {"2"})
+        self.assertIn("--compare-with", self.fails(
+            ["plot", "--compare-with", "speed=3", case("mostra.segs")]))
+
+    def test_labels_are_escaped(self):
+        p = self.write("odd.tsv", "<sil>\t100\na&b\t100\n\"\t100\n")
+        out, _ = self.ok(["plot", "-q", "--title", "a <b> & c", p])
+        root = ET.fromstring(out)
+        labels = [e.text for e in root.iter(SVG + "text")
+                  if e.get("class") == "phoneme"]
+        self.assertEqual(labels[1:], ["a&b", "\""])
+
+
+# ---- info and check ----
+
+class DataToolTests(Base):
+    def test_info(self):
+        out, _ = self.ok(["info"])
+        text = out.decode()
+        for word in ("name", "format", "provenance", "emotions", "visemes",
+                     "contexts"):
+            self.assertRegex(text, r"(?m)^%s\b" % word)
+        self.assertRegex(text, r"(?m)^  a\s+vowel")
+        self.assertRegex(text, r"(?m)^  b\s+consonant")
+        self.assertIn("neutral", text)
+
+    def test_info_lang(self):
+        out, _ = self.ok(["info", "--lang", "it"])
+        text = out.decode()
+        self.assertRegex(text, r"(?m)^table\s")
+        self.assertRegex(text, r"(?m)^  o1\s+vowel\s+o, stressed")
+        self.assertRegex(text, r"(?m)^  #\s+pause")
+        self.assertIn("no language table", self.fails(["info", "--lang", "xx"])
+                      .replace("no language table named", "no language table"))
+
+    def test_check(self):
+        root = data_dir()
+        good = [p for p in (os.path.join(root, "data", "default.emodb"),
+                            os.path.join(root, "lang_tables", "it.tsv"),
+                            os.path.join(root, "data", "emotions", "joy.emo"))
+                if os.path.exists(p)]
+        self.assertTrue(good)
+        out, _ = self.ok(["check"] + good)
+        self.assertEqual(out.decode().splitlines(),
+                         ["%s: ok" % p for p in good])
+        bad_emo = self.write("bad.emo", "emolip-emotion 1\nname x\n"
+                             "neutral 1 1 1 0.9 1 1 1\n")
+        bad_db = self.write("bad.emodb", "emolip-db 99\n")
+        other = self.write("other.txt", "# a comment\n\nhello world\n")
+        status, out, err = run(["check", good[0], bad_emo, bad_db, other])
+        self.assertEqual(status, 2, err)
+        self.assertEqual(out.decode().splitlines(), ["%s: ok" % good[0]])
+        self.assertIn("%s:" % bad_emo, err)
+        self.assertIn("LW", err)
+        self.assertIn("%s:1:" % bad_db, err)
+        self.assertIn("%s:3: not an emolip data file" % other, err)
+
+
+# ---- Festival ----
+
+FESTIVAL = shutil.which("festival")
+NO_FESTIVAL = "festival is not on PATH: skipping the Festival tests"
+
+
+@unittest.skipUnless(FESTIVAL, NO_FESTIVAL)
+class FestivalTests(Base):
+    def test_say_italian(self):
+        out, _ = self.ok(["say", "--lang", "it", "--emotion", "joy",
+                          "buongiorno a tutti"])
+        name, fps, frames = read_fap(out)
+        self.assertEqual((name, fps), ("emolip", 25))
+        self.assertGreater(len(frames), 25)
+
+    def test_say_english(self):
+        p = self.path("hello.fap")
+        self.ok(["say", "--lang", "en", "-o", p, "good morning"])
+        with open(p) as f:
+            name, _, frames = read_fap(f.read())
+        self.assertEqual(name, "hello.fap")
+        self.assertGreater(len(frames), 25)
+
+    def test_mostra_say_equals_synth(self):
+        said, _ = self.ok(["say", "--lang", "it", "mostra"])
+        synthesized, _ = self.ok(["synth", "--lang", "it",
+                                  case("mostra.segs")])
+        self.assertEqual(said, synthesized)
+        for fmt in ("csv", "json"):
+            a, _ = self.ok(["say", "--lang", "it", "--format", fmt, "mostra"])
+            b, _ = self.ok(["synth", "--format", fmt, case("mostra.segs")])
+            self.assertEqual(a, b)
+
+    def test_lines_of_standard_input(self):
+        text = "mostra\n\nmamma\n\"chiudo\" \\ la porta\ncitt\u00e0\n"
+        out, err = self.ok(["say", "--lang", "it", "--format", "json"],
+                           stdin=text.encode("utf-8"))
+        doc = json.loads(out)
+        symbols = [p["symbol"] for p in doc["phonemes"]]
+        self.assertEqual(symbols[:8], ["#", "m", "o1", "s", "t", "r", "a", "#"])
+        self.assertEqual(symbols[8:15], ["#", "m", "a1", "m", "m", "a", "#"])
+        self.assertEqual([f["index"] for f in doc["frames"]],
+                         list(range(len(doc["frames"]))))
+        self.assertNotIn("could not say", err)
+        self.assertNotIn("left out", err)  # "citt\u00e0" is Latin-1
+        fap, _ = self.ok(["say", "--lang", "it"], stdin=text.encode("utf-8"))
+        self.assertEqual(len(read_fap(fap)[2]), len(doc["frames"]))
+
+    def test_nothing_to_say(self):
+        out, err = self.ok(["say", "--lang", "en"], stdin=b"...\nhello\n")
+        self.assertIn("<stdin>:1: nothing to say", err)
+        read_fap(out)
+
+    def test_wav(self):
+        wav = self.path("out.wav")
+        out, _ = self.ok(["say", "--lang", "en", "--wav", wav], stdin=b"good "
+                         b"morning\nhello world\n")
+        _, fps, frames = read_fap(out)
+        with wave.open(wav) as w:
+            seconds = w.getnframes() / w.getframerate()
+        self.assertAlmostEqual(seconds, len(frames) / fps, delta=2.0 / fps)
+
+    def test_unknown_voice(self):
+        err = self.fails(["say", "--voice", "no_such_voice", "hello"])
+        self.assertIn("no voice 'no_such_voice'", err)
+        self.assertIn("--voice", self.fails(["say", "--voice", "a(b)", "x"]))
+
+
+class FestivalMissingTests(Base):
+    def test_missing_festival(self):
+        empty = self.path("bin")
+        os.mkdir(empty)
+        err = self.fails(["say", "hello"], env={"PATH": empty,
+                                                 "EMOLIP_FESTIVAL": ""})
+        self.assertIn("emolip: festival is not installed; install it with: "
+                      "apt-get install festival festvox-kallpc16k "
+                      "festvox-italp16k", err)
+
+
+def main():
+    global BINARY
+    args = sys.argv[1:]
+    if args and not args[0].startswith("-") and os.path.exists(args[0]):
+        BINARY = os.path.abspath(args.pop(0))
+    else:
+        BINARY = os.environ.get("EMOLIP_CLI")
+    if not BINARY or not os.path.exists(BINARY):
+        sys.exit("usage: test_cli.py EMOLIP_BINARY [core|festival] (or set "
+                 "EMOLIP_CLI)")
+    group = args.pop(0) if args and args[0] in ("core", "festival") else None
+    loader = unittest.TestLoader()
+    module = sys.modules[__name__]
+    if args:
+        suite = loader.loadTestsFromNames(args, module)
+    else:
+        suite = unittest.TestSuite()
+        for name in dir(module):
+            obj = getattr(module, name)
+            if not (isinstance(obj, type) and issubclass(obj, Base)) or \
+                    obj is Base:
+                continue
+            festival = name.startswith("Festival")
+            if group == "core" and festival or group == "festival" and \
+                    not festival:
+                continue
+            suite.addTests(loader.loadTestsFromTestCase(obj))
+    if group == "festival" and not FESTIVAL:
+        print(NO_FESTIVAL)
+    result = unittest.TextTestRunner(verbosity=2).run(suite)
+    sys.exit(0 if result.wasSuccessful() else 1)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,219 @@
+#!/usr/bin/env python3
+"""seeds.py: writes the hand-made seeds of the fuzz corpora.
+
+    python3 tests/fuzz/seeds.py
+
+Text seeds (databases, tables, matrices, phoneme files) are small files made
+by hand or copied from the shipped data; binary seeds (the writer's and the
+session's inputs) are encoded here from a readable description. Inputs that
+found bugs are added to the corpora as crash-* / regress-* files by hand and
+are not written by this script. Existing files are overwritten."""
+import os
+import shutil
+import struct
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+CORPUS = os.path.join(HERE, "corpus")
+
+
+def put(target, name, data):
+    d = os.path.join(CORPUS, target)
+    os.makedirs(d, exist_ok=True)
+    if isinstance(data, str):
+        data = data.encode("utf-8")
+    with open(os.path.join(d, name), "wb") as f:
+        f.write(data)
+
+
+def copy(target, name, src):
+    shutil.copyfile(os.path.join(ROOT, src), os.path.join(CORPUS, target, name))
+
+
+# ---- text formats: the shipped files and a few small ones -------------------
+
+copy("db", "default.emodb", "data/default.emodb")
+put("db", "empty", "")
+put("db", "format-only", "emolip-db 1\n")
+put("db", "bad-version", "emolip-db 99\nname x\n")
+put("db", "header", "emolip-db 1\nname tiny\nprovenance hand-made\n"
+    "viseme a vowel height=open back=central round=0 rank=1 characteristic=ULH\n")
+
+for t in ("it", "en", "fr"):
+    copy("lang", t + ".tsv", "lang_tables/%s.tsv" % t)
+put("lang", "tiny.tsv", "emolip-lang 1\nname tiny\nphoneset hand-made\n"
+    "fold-case yes\nstrip-stress yes\ndefault a\n"
+    "a vowel a stress=1 height=open back=central round=0\n"
+    "\\x23 pause\n"
+    "m consonant m place=bilabial manner=nasal voice=1\n"
+    "ai vowel a+i split=0.6 height=open,close back=central,front round=0,0\n"
+    "j consonant ? place=palatal manner=approximant voice=1\n")
+put("lang", "empty", "")
+put("lang", "crlf-bom.tsv", b"\xef\xbb\xbfemolip-lang 1\r\nname x\r\ndefault a\r\n"
+    b"a vowel a height=open back=central round=0\r\n")
+
+for f in sorted(os.listdir(os.path.join(ROOT, "data/emotions"))):
+    copy("emotion", f, "data/emotions/" + f)
+put("emotion", "six.emo", "emolip-emotion 1\nneutral 1 1 1 1 1 1\n")
+put("emotion", "eight.emo", "emolip-emotion 1\nneutral 1 1 1 1 1 1 1 1\n")
+put("emotion", "extreme.emo", "emolip-emotion 1\nname extreme\n"
+    "neutral 1000000000000000 1 1 1 1 1 1\njoy -999999999999999 0 0 0 0 0 0\n")
+put("emotion", "latin1.emo", b"emolip-emotion 1\nname joie\xe9\nneutral 1 1 1 1 1 1 1\n")
+
+# ---- phoneme files: first byte = format (0 auto, 1 segs, 2 lab, 3 pho,
+# 4 textgrid, 5 tsv) + 6 * tier (0 none, 1 "phones", 2 "words") ----------------
+
+for f in sorted(os.listdir(os.path.join(ROOT, "examples"))):
+    if f.endswith(".segs"):
+        with open(os.path.join(ROOT, "examples", f), "rb") as fh:
+            text = fh.read()
+        put("readers", "auto-" + f, b"\x00" + text)
+        put("readers", "segs-" + f, b"\x01" + text)
+put("readers", "lab-seconds.lab", b"\x02" + b"0.0 0.3 #\n0.3 0.36 m\n0.36 0.46 o1\n"
+    b"0.5 0.6 s\n")
+put("readers", "lab-htk.lab", b"\x02" + b"0 3000000 sil\n3000000 3632000 m\n"
+    b"3632000 4614000 ao\n")
+put("readers", "pho.pho", b"\x03" + b"; mbrola\n_ 300\nm 63 50 120\no 98\n#\n_ 100\n")
+put("readers", "tsv.tsv", b"\x05" + b"phone\tms\n#\t300\nm\t63\na1\t115.3\n")
+TEXTGRID_LONG = b'''File type = "ooTextFile"
+Object class = "TextGrid"
+
+xmin = 0
+xmax = 1.1
+tiers? <exists>
+size = 2
+item []:
+    item [1]:
+        class = "IntervalTier"
+        name = "words"
+        xmin = 0
+        xmax = 1.1
+        intervals: size = 1
+        intervals [1]:
+            xmin = 0
+            xmax = 1.1
+            text = "mostra"
+    item [2]:
+        class = "IntervalTier"
+        name = "phones"
+        xmin = 0
+        xmax = 1.1
+        intervals: size = 3
+        intervals [1]:
+            xmin = 0
+            xmax = 0.3
+            text = ""
+        intervals [2]:
+            xmin = 0.3
+            xmax = 0.4
+            text = "m"
+        intervals [3]:
+            xmin = 0.4
+            xmax = 1.1
+            text = "o1"
+'''
+TEXTGRID_SHORT = b'''File type = "ooTextFile"
+Object class = "TextGrid"
+
+0
+0.5
+<exists>
+1
+"IntervalTier"
+"phones"
+0
+0.5
+2
+0
+0.2
+"a"
+0.2
+0.5
+"b ""q"""
+'''
+put("readers", "long.TextGrid", b"\x04" + TEXTGRID_LONG)
+put("readers", "long-phones.TextGrid", b"\x0a" + TEXTGRID_LONG)
+put("readers", "long-words.TextGrid", b"\x10" + TEXTGRID_LONG)
+put("readers", "short-auto.TextGrid", b"\x00" + TEXTGRID_SHORT)
+put("readers", "utf16.TextGrid", b"\x00" + b"\xff\xfe" + TEXTGRID_SHORT.decode().encode("utf-16-le"))
+
+# ---- the writer: sel, cap (u16), fps (i32), nframes (i64), name length,
+# name, the bytes of an emolip_frame -------------------------------------------
+
+
+def frame(index, time, phoneme, lips, faps, mask):
+    b = struct.pack("<qdq", index, time, phoneme)
+    b += struct.pack("<7d", *lips)
+    b += struct.pack("<68i", *faps)
+    b += bytes(mask) + b"\0\0\0\0"
+    return b
+
+
+def writer(sel, cap, fps, nframes, name, fr):
+    return struct.pack("<BHiqB", sel, cap, fps, nframes, len(name)) + name + fr
+
+
+driven = [0] * 68
+for n in (3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 16, 17, 51, 52, 53, 54, 55, 56, 57,
+          58, 59, 60, 61, 62, 63):
+    driven[n - 1] = 1
+values = [(i * 37) % 400 - 200 if driven[i] else 0 for i in range(68)]
+good = frame(12, 0.48, 3, [1.5, -2.25, 3.0, 0.0, 0.5, -0.5, 0.125], values, driven)
+put("writer", "fap-big", writer(0x81, 0, 25, 100, b"mostra", good))
+put("writer", "fap-small", writer(0x01, 40, 25, 100, b"mostra", good))
+put("writer", "csv-big", writer(0x82, 0, 25, 100, b"", good))
+put("writer", "csv-tiny", writer(0x02, 3, 25, 100, b"", good))
+put("writer", "bad-name", writer(0x81, 0, 25, 100, b"two words", good))
+put("writer", "bad-fps", writer(0x81, 0, 1001, -1, b"x", good))
+bad_mask = list(driven)
+bad_mask[0] = 1
+put("writer", "fap1-masked", writer(0x81, 0, 25, 1, b"x", frame(0, 0, -1, [0] * 7,
+                                                                values, bad_mask)))
+put("writer", "nan", writer(0x82, 0, 25, 1, b"x", frame(-5, float("nan"), -1,
+                                                        [float("inf")] * 7, values, driven)))
+put("writer", "extremes", writer(0x81, 0, 1000, 2**63 - 1, b"a" * 200,
+                                 frame(2**63 - 1, 1e300, 0, [-1e14] * 7,
+                                       [-2**31] * 68, [1] * 2 + [1] * 66)))
+
+# ---- the session: op codes (byte % 14) --------------------------------------
+SET, EMOTION, PUSH, PUSH_N, PULL, PULL_N, INFO, FINISH, RESET, COUNTERS, DRAIN, MISUSE = (
+    0, 1, 2, 4, 5, 6, 7, 8, 9, 10, 11, 13)
+# number(): byte < 64 picks special[b % 32]; 64..254 is (b - 60) * 1.5 ms
+ONE, FPS1000, NAN_, INF, SIXTY = 5, 12, 0, 1, 10
+
+
+def dur(ms):
+    return max(64, min(254, round(ms / 1.5) + 60))
+
+
+def push(sym_index, ms, stress=1):  # stress byte 1 -> AUTO (-1)
+    return bytes([PUSH, sym_index, dur(ms), stress])
+
+
+def session(table, *ops):
+    return bytes([table]) + b"".join(ops)
+
+
+word = b"".join(push(i, 60 + 10 * i) for i in range(10))
+put("session", "basic-it", session(0, bytes([SET, 11, ONE]), word,
+                                   bytes([PULL_N, 50, INFO, INFO, PULL]),
+                                   bytes([DRAIN, COUNTERS])))
+put("session", "basic-en", session(1, bytes([EMOTION, 1]) + bytes(range(0, 49)),
+                                   word, bytes([PULL, PULL, PULL_N, 10]), word,
+                                   bytes([DRAIN, COUNTERS, PUSH, 3, dur(80), 1])))
+put("session", "fps1000", session(0, bytes([SET, 1, FPS1000]), word, bytes([DRAIN])))
+put("session", "bad-values", session(0, bytes([SET, 1, NAN_, SET, 3, INF, SET, 12, ONE]),
+                                     bytes([PUSH, 5, NAN_, 1, PUSH, 5, INF, 1,
+                                            PUSH, 5, SIXTY, 1, PUSH, 5, 3, 4]),
+                                     bytes([PULL, INFO, FINISH, PUSH, 5, dur(50), 1,
+                                            PULL, RESET, SET, 1, ONE]),
+                                     word, bytes([DRAIN, MISUSE, COUNTERS])))
+put("session", "push-n", session(1, bytes([PUSH_N, 8]) +
+                                 b"".join(bytes([i, dur(40 + 7 * i), 1]) for i in range(8)),
+                                 bytes([PULL_N, 255, DRAIN])))
+put("session", "consonants", session(0, b"".join(push(40, 30) for _ in range(80)),
+                                     bytes([PULL_N, 200, COUNTERS, DRAIN])))
+put("session", "special-symbols", session(0, b"".join(bytes([PUSH, 200 + i, dur(50), 1])
+                                                      for i in range(22)),
+                                          bytes([DRAIN])))
+print("seeds written to", CORPUS)
