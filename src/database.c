@@ -213,8 +213,8 @@ static int number(db_parser *p, int i, const range *rg, double *out,
 static int check_name(const db_parser *p, const char *name, const char *what)
 {
     if (strlen(name) >= EMO_MAX_NAME)
-        return fail(p, EMOLIP_ERR_LIMIT, "%s name '%s' is longer than %d bytes",
-                    what, name, EMO_MAX_NAME - 1);
+        return fail(p, EMOLIP_ERR_LIMIT, "%s name '%.40s%s' is longer than %d bytes",
+                    what, name, strlen(name) > 40 ? "..." : "", EMO_MAX_NAME - 1);
     if (strchr(name, ','))
         return fail(p, EMOLIP_ERR_PARSE, "%s name '%s' contains a comma", what,
                     name);
@@ -352,7 +352,7 @@ static int parse_name(db_parser *p)
         return fail(p, EMOLIP_ERR_PARSE, "'name': expected one token, found %d",
                     r->ntok - 1);
     if (strlen(r->tok[1]) >= sizeof p->db->name)
-        return fail(p, EMOLIP_ERR_LIMIT, "'name': '%s' is longer than %d bytes",
+        return fail(p, EMOLIP_ERR_LIMIT, "'name': '%.40s...' is longer than %d bytes",
                     r->tok[1], (int)sizeof p->db->name - 1);
     emo_strlcpy(p->db->name, r->tok[1], sizeof p->db->name);
     p->name_line = r->line;

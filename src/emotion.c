@@ -22,6 +22,14 @@
 /* How far a column sum may be from 1. */
 #define SUM_TOLERANCE 1e-6
 
+/* The largest weight, in magnitude. A weight outside 0..1 extrapolates;
+ * one of 1e15 turned targets of a few mm into 1e15 mm (frames the CSV
+ * writer refuses), and one near 1e308 into infinities whose difference,
+ * NaN, spread to every later frame of the utterance (found by
+ * fuzz_emotion). Within +-10 every stage stays finite and every frame
+ * writable. */
+#define MAX_WEIGHT 10.0
+
 /* The name of a matrix given without one. */
 #define DEFAULT_NAME "custom"
 
@@ -39,6 +47,11 @@ int emo_matrix_check(const double m[EMO_NE][EMO_NL], char *err, size_t errcap)
                                "row %s, column %s: %g is not a finite number",
                                emolip_emotion_id_name(e), emolip_lip_name(p),
                                m[e][p]);
+            else if (fabs(m[e][p]) > MAX_WEIGHT)
+                return emo_err(err, errcap, EMOLIP_ERR_RANGE,
+                               "row %s, column %s: weight %g is outside -%g..%g",
+                               emolip_emotion_id_name(e), emolip_lip_name(p),
+                               m[e][p], MAX_WEIGHT, MAX_WEIGHT);
     for (int p = 0; p < EMO_NL; p++) {
         double sum = 0.0;
         for (int e = 0; e < EMO_NE; e++)
@@ -203,7 +216,7 @@ static int parse_name(emo_parser *p)
         return fail(p, EMOLIP_ERR_PARSE, "'name': expected one token, found %d",
                     r->ntok - 1);
     if (strlen(r->tok[1]) >= sizeof p->name)
-        return fail(p, EMOLIP_ERR_LIMIT, "'name': '%s' is longer than %d bytes",
+        return fail(p, EMOLIP_ERR_LIMIT, "'name': '%.40s...' is longer than %d bytes",
                     r->tok[1], (int)sizeof p->name - 1);
     emo_strlcpy(p->name, r->tok[1], sizeof p->name);
     p->name_line = r->line;

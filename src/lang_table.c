@@ -135,8 +135,8 @@ static int decode_symbol(parser *p, const char *tok, char out[EMOLIP_MAX_SYMBOL]
             s++;
         }
         if (n + 1 >= EMOLIP_MAX_SYMBOL)
-            return fail(p, EMOLIP_ERR_LIMIT, "symbol '%s' is longer than %d bytes",
-                        tok, EMOLIP_MAX_SYMBOL - 1);
+            return fail(p, EMOLIP_ERR_LIMIT, "symbol '%.40s%s' is longer than %d bytes",
+                        tok, strlen(tok) > 40 ? "..." : "", EMOLIP_MAX_SYMBOL - 1);
         out[n++] = (char)c;
     }
     out[n] = '\0';
@@ -211,8 +211,9 @@ static int parse_directive(parser *p)
         if (p->r.ntok != 2)
             return fail(p, EMOLIP_ERR_PARSE, "expected 'name NAME' (one word)");
         if (strlen(p->r.tok[1]) >= sizeof p->name)
-            return fail(p, EMOLIP_ERR_LIMIT, "name '%s' is longer than %d bytes",
-                        p->r.tok[1], (int)sizeof p->name - 1);
+            return fail(p, EMOLIP_ERR_LIMIT, "name '%.40s%s' is longer than %d bytes",
+                        p->r.tok[1], strlen(p->r.tok[1]) > 40 ? "..." : "",
+                        (int)sizeof p->name - 1);
         emo_strlcpy(p->name, p->r.tok[1], sizeof p->name);
         return EMOLIP_OK;
     }

@@ -67,25 +67,6 @@ static void out_int(text_out *o, int64_t v)
  * in mm or any time in s, and small enough that x * 10^4 is exact in int64. */
 #define FIXED_MAX 1e14
 
-/* x with four decimals, rounded half away from zero; no sign on a value
- * that rounds to zero. The caller has checked that x is writable. */
-static void out_fixed4(text_out *o, double x)
-{
-    double scaled = round(x * 10000.0);
-    if (scaled == 0.0) {
-        out_str(o, "0.0000");
-        return;
-    }
-    if (scaled < 0) {
-        out_char(o, '-');
-        scaled = -scaled;
-    }
-    uint64_t v = (uint64_t)scaled;
-    out_digits(o, v / 10000, 1);
-    out_char(o, '.');
-    out_digits(o, v % 10000, 4);
-}
-
 static int fixed_ok(double x) { return isfinite(x) && fabs(x) < FIXED_MAX; }
 
 /* Ends the text: NUL-terminates (truncating if needed), reports the length
@@ -150,40 +131,6 @@ static int fap_header(text_out *o, const char *name, int fps, int64_t nframes)
     return EMOLIP_OK;
 }
 
-/* The engine never drives FAP 1 (viseme) or FAP 2 (expression): their values
- * are not single numbers, and a player that meets them masked reads 4 and 6
- * values. A frame that masks them is refused rather than written wrong. */
-static int fap_mask_ok(const emolip_frame *f)
-{
-    if (f->mask[0] || f->mask[1])
-        return 0;
-    for (int i = 0; i < EMOLIP_NFAPS; i++)
-        if (f->mask[i] > 1)
-            return 0;
-    return 1;
-}
-
-static int fap_frame(text_out *o, const emolip_frame *f)
-{
-    if (f->index < 0 || !fap_mask_ok(f))
-        return EMOLIP_ERR_ARG;
-    for (int i = 0; i < EMOLIP_NFAPS; i++) {
-        if (i > 0)
-            out_char(o, ' ');
-        out_char(o, f->mask[i] ? '1' : '0');
-    }
-    out_char(o, '\n');
-    out_int(o, f->index);
-    for (int i = 0; i < EMOLIP_NFAPS; i++) {
-        if (f->mask[i]) {
-            out_char(o, ' ');
-            out_int(o, f->fap[i]);
-        }
-    }
-    out_char(o, '\n');
-    return EMOLIP_OK;
-}
-
 /* ---- CSV ---- */
 
 static int csv_header(text_out *o)
@@ -197,20 +144,134 @@ static int csv_header(text_out *o)
     return EMOLIP_OK;
 }
 
-static int csv_frame(text_out *o, const emolip_frame *f)
+/* ---- frames ---- */
+
+/* A frame's text is written at full speed, without a bound check per byte,
+ * into room for the longest text a frame can have, then copied out under
+ * the buffer rules (or written straight into the caller's buffer when that
+ * has the room). The longest texts, without the NUL:
+ * - .fap: the mask line, 68 flags, 67 blanks and LF: 136 bytes; the value
+ *   line, the index (an int64 >= 0: at most 19 digits), 68 values of at most
+ *   a blank and 11 characters (-2147483648) and LF: 836; 972 in all;
+ * - CSV: 8 numbers below FIXED_MAX with four decimals (at most a sign, 15
+ *   digits, the point and 4 decimals: 21), 7 commas and LF: 176. */
+#define FAP_FRAME_MAX 972
+#define CSV_FRAME_MAX 176
+#define FRAME_MAX FAP_FRAME_MAX
+
+/* The decimal digits of v at p; returns the end. */
+static char *put_digits(char *p, uint64_t v)
+{
+    char tmp[20];
+    int n = 0;
+    do {
+        tmp[n++] = (char)('0' + (int)(v % 10));
+        v /= 10;
+    } while (v > 0);
+    while (n > 0)
+        *p++ = tmp[--n];
+    return p;
+}
+
+static char *put_int(char *p, int64_t v)
+{
+    if (v < 0) {
+        *p++ = '-';
+        return put_digits(p, (uint64_t)0 - (uint64_t)v);
+    }
+    return put_digits(p, (uint64_t)v);
+}
+
+/* x * 10^4 rounded half away from zero, as round() does, for |x| below
+ * FIXED_MAX: the truncation and the fraction it drops are exact. */
+static int64_t round_scaled4(double x)
+{
+    double scaled = x * 10000.0;
+    int64_t i = (int64_t)scaled;
+    double frac = scaled - (double)i;
+    if (frac >= 0.5)
+        i++;
+    else if (frac <= -0.5)
+        i--;
+    return i;
+}
+
+/* x with four decimals, rounded half away from zero; no sign on a value
+ * that rounds to zero. The caller has checked that x is writable. */
+static char *put_fixed4(char *p, double x)
+{
+    int64_t v = round_scaled4(x);
+    if (v < 0) {
+        *p++ = '-';
+        v = -v;
+    }
+    p = put_digits(p, (uint64_t)v / 10000);
+    *p++ = '.';
+    /* the four decimals, zero-padded */
+    uint64_t d = (uint64_t)v % 10000;
+    p[3] = (char)('0' + (int)(d % 10));
+    d /= 10;
+    p[2] = (char)('0' + (int)(d % 10));
+    d /= 10;
+    p[1] = (char)('0' + (int)(d % 10));
+    p[0] = (char)('0' + (int)(d / 10));
+    return p + 4;
+}
+
+/* The engine never drives FAP 1 (viseme) or FAP 2 (expression): their values
+ * are not single numbers, and a player that meets them masked reads 4 and 6
+ * values. A frame that masks them is refused rather than written wrong. */
+static int fap_frame_ok(const emolip_frame *f)
+{
+    if (f->index < 0 || f->mask[0] || f->mask[1])
+        return 0;
+    for (int i = 0; i < EMOLIP_NFAPS; i++)
+        if (f->mask[i] > 1)
+            return 0;
+    return 1;
+}
+
+/* The mask line and the value line at p (FAP_FRAME_MAX bytes); returns the
+ * length. */
+static size_t fap_frame_text(char *p0, const emolip_frame *f)
+{
+    char *p = p0;
+    for (int i = 0; i < EMOLIP_NFAPS; i++) {
+        *p++ = f->mask[i] ? '1' : '0';
+        *p++ = ' ';
+    }
+    p[-1] = '\n'; /* the last blank */
+    p = put_int(p, f->index);
+    for (int i = 0; i < EMOLIP_NFAPS; i++) {
+        if (f->mask[i]) {
+            *p++ = ' ';
+            p = put_int(p, f->fap[i]);
+        }
+    }
+    *p++ = '\n';
+    return (size_t)(p - p0);
+}
+
+static int csv_frame_ok(const emolip_frame *f)
 {
     if (!fixed_ok(f->time))
-        return EMOLIP_ERR_RANGE;
+        return 0;
     for (int p = 0; p < EMOLIP_NLIPS; p++)
         if (!fixed_ok(f->lip[p]))
-            return EMOLIP_ERR_RANGE;
-    out_fixed4(o, f->time);
-    for (int p = 0; p < EMOLIP_NLIPS; p++) {
-        out_char(o, ',');
-        out_fixed4(o, f->lip[p]);
+            return 0;
+    return 1;
+}
+
+/* The CSV row at p (CSV_FRAME_MAX bytes); returns the length. */
+static size_t csv_frame_text(char *p0, const emolip_frame *f)
+{
+    char *p = put_fixed4(p0, f->time);
+    for (int i = 0; i < EMOLIP_NLIPS; i++) {
+        *p++ = ',';
+        p = put_fixed4(p, f->lip[i]);
     }
-    out_char(o, '\n');
-    return EMOLIP_OK;
+    *p++ = '\n';
+    return (size_t)(p - p0);
 }
 
 /* ---- public entry points ---- */
@@ -243,20 +304,27 @@ int emolip_format_frame(int format, const emolip_frame *frame, char *buf,
 {
     if (!frame || !buffer_ok(buf, cap))
         return reject(buf, cap, len, EMOLIP_ERR_ARG);
-    text_out o = {buf, cap, 0};
-    int rc;
-    switch (format) {
-    case EMOLIP_FORMAT_FAP:
-        rc = fap_frame(&o, frame);
-        break;
-    case EMOLIP_FORMAT_CSV:
-        rc = csv_frame(&o, frame);
-        break;
-    default:
-        rc = EMOLIP_ERR_ARG;
-        break;
+    int fap = format == EMOLIP_FORMAT_FAP;
+    if (!fap && format != EMOLIP_FORMAT_CSV)
+        return reject(buf, cap, len, EMOLIP_ERR_ARG);
+    if (fap ? !fap_frame_ok(frame) : !csv_frame_ok(frame))
+        return reject(buf, cap, len, fap ? EMOLIP_ERR_ARG : EMOLIP_ERR_RANGE);
+
+    char room[FRAME_MAX + 1];
+    size_t max = fap ? FAP_FRAME_MAX : CSV_FRAME_MAX;
+    char *dst = cap > max ? buf : room; /* the caller's, when it surely fits */
+    size_t n = fap ? fap_frame_text(dst, frame) : csv_frame_text(dst, frame);
+    if (len)
+        *len = n;
+    if (dst == buf) {
+        buf[n] = '\0';
+        return EMOLIP_OK;
     }
-    if (rc != EMOLIP_OK)
-        return reject(buf, cap, len, rc);
-    return out_finish(&o, len);
+    /* as snprintf: what fits, NUL-terminated */
+    if (cap == 0)
+        return EMOLIP_ERR_BUFFER;
+    size_t keep = n < cap ? n : cap - 1;
+    memcpy(buf, room, keep);
+    buf[keep] = '\0';
+    return n < cap ? EMOLIP_OK : EMOLIP_ERR_BUFFER;
 }

@@ -34,6 +34,8 @@ Standard-library Python 3 only.
 """
 
 import argparse
+import bisect
+import difflib
 import json
 import os
 import re
@@ -315,7 +317,6 @@ class Lines:
         self.starts = [0] + [m.end() for m in re.finditer(r"\n", text)]
 
     def __call__(self, offset):
-        import bisect
         return bisect.bisect_right(self.starts, offset)
 
 
@@ -449,35 +450,40 @@ def clean_comment(block):
 
 
 def parse_layouts(text):
-    """Parses clang's record layout dump: name -> (size, align, [(offset, field)])."""
+    """Parses clang's record layout dump: name -> (kind, size, align,
+    [(offset, field)]), or name -> GenError for a record it cannot map (raised
+    only if the header's bindings need that record)."""
     layouts = {}
     for block in text.split("*** Dumping AST Record Layout")[1:]:
         lines = [l for l in block.split("\n") if l.strip()]
         m = re.match(r"\s*0 \| (struct|union) (.+)$", lines[0])
         if not m:
             continue
-        kind, name = m.group(1), m.group(2).strip()
-        fields = []
-        size = align = None
-        for l in lines[1:]:
-            ms = re.match(r"\s*\| \[sizeof=(\d+), (?:dsize=\d+, )?align=(\d+)", l)
-            if ms:
-                size, align = int(ms.group(1)), int(ms.group(2))
-                break
-            mf = re.match(r"\s*(\d+)(:\d+-\d+)? \|( +)(.*)$", l)
-            if not mf:
-                raise GenError("cannot read the layout line %r of %s" % (l, name))
-            if mf.group(2):
-                raise GenError("struct %s: bit-fields are not mapped" % name)
-            depth = len(mf.group(3))
-            if depth == 3:  # a direct field ("|   type name")
-                fields.append((int(mf.group(1)), mf.group(4).split()[-1]))
-            elif depth > 3:
-                raise GenError("struct %s: nested records are not mapped" % name)
-        if size is None:
-            raise GenError("no size in the layout of %s" % name)
-        layouts[name] = (kind, size, align, fields)
+        name = m.group(2).strip()
+        try:
+            layouts[name] = parse_layout_block(m.group(1), name, lines[1:])
+        except GenError as e:
+            layouts[name] = e
     return layouts
+
+
+def parse_layout_block(kind, name, lines):
+    fields = []
+    for l in lines:
+        ms = re.match(r"\s*\| \[sizeof=(\d+), (?:dsize=\d+, )?align=(\d+)", l)
+        if ms:
+            return (kind, int(ms.group(1)), int(ms.group(2)), fields)
+        mf = re.match(r"\s*(\d+)(:\d+-\d+)? \|( +)(.*)$", l)
+        if not mf:
+            raise GenError("struct %s: cannot read the layout line %r" % (name, l))
+        if mf.group(2):
+            raise GenError("struct %s: bit-fields are not mapped" % name)
+        depth = len(mf.group(3))
+        if depth == 3:  # a direct field ("|   type name")
+            fields.append((int(mf.group(1)), mf.group(4).split()[-1]))
+        elif depth > 3:
+            raise GenError("struct %s: nested records are not mapped" % name)
+    raise GenError("struct %s: no size in its layout" % name)
 
 
 def read_header(clang):
@@ -530,10 +536,7 @@ def read_header(clang):
     tp = TypeParser(typedefs, record_tags, enum_names)
 
     layout_text = run_clang(clang, ["-Xclang", "-fdump-record-layouts-complete"], HEADER)
-    try:
-        layouts = parse_layouts(layout_text)
-    except GenError as e:
-        raise GenError("%s: %s" % (HEADER, e)) from None
+    layouts = parse_layouts(layout_text)
 
     # Which enum a typedef names, to give typedef'd enums their name.
     enum_typedef = {}
@@ -578,6 +581,8 @@ def read_header(clang):
                 continue
             if name not in layouts:
                 raise GenError("%s: clang gave no layout" % where)
+            if isinstance(layouts[name], GenError):
+                raise GenError("%s:%s: %s" % (HEADER, line_of(n), layouts[name]))
             lkind, size, align, lfields = layouts[name]
             fields = []
             for f in n.get("inner", []):
@@ -1137,7 +1142,6 @@ def main(argv=None):
                 print("gen_bindings: %s is out of date with %s (run python3 tools/gen_bindings.py)"
                       % (rel, HEADER), file=sys.stderr)
                 if old is not None:
-                    import difflib
                     diff = difflib.unified_diff(old.splitlines(True), text.splitlines(True),
                                                 rel + " (committed)", rel + " (generated)")
                     sys.stderr.writelines(list(diff)[:80])

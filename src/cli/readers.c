@@ -619,6 +619,12 @@ static int tg_count(tg_lexer *lx, const char *what, long *out)
         return rc;
     if (lx->number < 0 || lx->number != floor(lx->number) || lx->number > 1e8)
         return rd_error(lx->r, lx->tok_line, "%s must be a whole number", what);
+    /* each tier or interval takes at least one byte of the rest of the file:
+     * a larger count would only make a tiny file allocate gigabytes (found
+     * by fuzz_readers) */
+    if (lx->number > (double)(lx->end - lx->p))
+        return rd_error(lx->r, lx->tok_line, "%s (%.0f) is more than the rest "
+                        "of the file holds", what, lx->number);
     *out = (long)lx->number;
     return CLI_EXIT_OK;
 }

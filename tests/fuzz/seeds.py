@@ -56,7 +56,7 @@ for f in sorted(os.listdir(os.path.join(ROOT, "data/emotions"))):
     copy("emotion", f, "data/emotions/" + f)
 put("emotion", "six.emo", "emolip-emotion 1\nneutral 1 1 1 1 1 1\n")
 put("emotion", "eight.emo", "emolip-emotion 1\nneutral 1 1 1 1 1 1 1 1\n")
-put("emotion", "extreme.emo", "emolip-emotion 1\nname extreme\n"
+put("emotion", "regress-extreme-1e15.emo", "emolip-emotion 1\nname extreme\n"
     "neutral 1000000000000000 1 1 1 1 1 1\njoy -999999999999999 0 0 0 0 0 0\n")
 put("emotion", "latin1.emo", b"emolip-emotion 1\nname joie\xe9\nneutral 1 1 1 1 1 1 1\n")
 
