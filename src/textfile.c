@@ -32,6 +32,9 @@ void emo_strlcpy(char *dst, const char *src, size_t cap)
     dst[n] = '\0';
 }
 
+/* The first block read; files grow the buffer by doubling from there. */
+#define FIRST_BLOCK 65536
+
 int emo_read_file(const char *path, char **data, size_t *len, char *err,
                   size_t errcap)
 {
@@ -43,7 +46,7 @@ int emo_read_file(const char *path, char **data, size_t *len, char *err,
     if (!f)
         return emo_err(err, errcap, EMOLIP_ERR_IO, "%s: cannot open: %s", path,
                        strerror(errno));
-    size_t cap = 65536, n = 0;
+    size_t cap = FIRST_BLOCK, n = 0;
     char *buf = malloc(cap + 1);
     if (!buf) {
         fclose(f);
@@ -51,7 +54,30 @@ int emo_read_file(const char *path, char **data, size_t *len, char *err,
     }
     for (;;) {
         if (n == cap) {
+            /* Once the first block is full, a seekable file tells its size:
+             * one over the limit is refused before it is read and buffered
+             * (pipes, which cannot seek, are read up to the limit). Not
+             * before the first read, which is what fails on a directory. */
+            if (n == FIRST_BLOCK && fseek(f, 0, SEEK_END) == 0) {
+                long size = ftell(f);
+                if (size > (long)EMO_MAX_FILE_BYTES) {
+                    free(buf);
+                    fclose(f);
+                    return emo_err(err, errcap, EMOLIP_ERR_LIMIT,
+                                   "%s: file larger than %u bytes", path,
+                                   EMO_MAX_FILE_BYTES);
+                }
+                if (size < 0 || fseek(f, (long)n, SEEK_SET) != 0) {
+                    free(buf);
+                    fclose(f);
+                    return emo_err(err, errcap, EMOLIP_ERR_IO, "%s: cannot seek",
+                                   path);
+                }
+            }
             if (cap >= EMO_MAX_FILE_BYTES) {
+                /* exactly at the limit is allowed */
+                if (fgetc(f) == EOF && !ferror(f))
+                    break;
                 free(buf);
                 fclose(f);
                 return emo_err(err, errcap, EMOLIP_ERR_LIMIT,

@@ -113,6 +113,12 @@ else()
     ENVIRONMENT "${EMOLIP_PY_ENV}" LABELS bindings
     PASS_REGULAR_EXPRESSION "wrote .*neutral_vs_joy.svg")
 
+  add_test(NAME bindings_python_figure4
+    COMMAND ${EMOLIP_PY} ${EMOLIP_PY_DIR}/examples/figure4_mostra.py
+            ${EMOLIP_BINDINGS_OUT}/figure4)
+  set_tests_properties(bindings_python_figure4 PROPERTIES
+    ENVIRONMENT "${EMOLIP_PY_ENV}" LABELS bindings)
+
   add_test(NAME bindings_python_pip_install
     COMMAND ${EMOLIP_PY} ${EMOLIP_BINDINGS_SRC}/pip_install.py
             ${EMOLIP_PY_DIR} ${EMOLIP_BINDINGS_OUT}/venv)

@@ -6,8 +6,8 @@
 Text seeds (databases, tables, matrices, phoneme files) are small files made
 by hand or copied from the shipped data; binary seeds (the writer's and the
 session's inputs) are encoded here from a readable description. Inputs that
-found bugs are added to the corpora as crash-* / regress-* files by hand and
-are not written by this script. Existing files are overwritten."""
+found bugs are kept as regress-* files; those the fuzzers made are copied
+into the corpora by hand, not written here. Existing files are overwritten."""
 import os
 import shutil
 import struct

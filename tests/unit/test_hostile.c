@@ -302,6 +302,16 @@ static void test_huge(void)
         CHECK_STATUS(load_file(k, path, err, sizeof err), EMOLIP_ERR_LIMIT);
         CHECK_CONTAINS(err, "larger than 67108864 bytes");
     }
+    /* exactly at the limit: read (and here refused as binary: zeros) */
+    f = fopen(path, "wb");
+    CHECK(f != NULL);
+    if (f) {
+        CHECK(fseek(f, (long)EMO_MAX_FILE_BYTES - 1, SEEK_SET) == 0);
+        CHECK(fputc('\n', f) == '\n');
+        CHECK(fclose(f) == 0);
+        CHECK_STATUS(load_file(2, path, err, sizeof err), EMOLIP_ERR_PARSE);
+        CHECK_CONTAINS(err, ":1: NUL byte");
+    }
     remove(path);
     /* the same length in memory: refused before it is read (the pages are
      * never touched, so this costs no memory) */
