@@ -2,6 +2,11 @@
 # project when EMOLIP_BUILD_BENCH is on; it is not a timed test. Run it as
 #     build/bench/emolip_bench            (the figures of docs/BENCHMARKS.md)
 #     build/bench/emolip_bench --quick    (a smoke run)
+if(NOT UNIX)
+  message(STATUS "emolip_bench needs POSIX (fork, clock_gettime): not built")
+  return()
+endif()
+
 add_executable(emolip_bench emolip_bench.c)
 target_link_libraries(emolip_bench PRIVATE emolip_static m)
 

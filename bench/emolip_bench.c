@@ -9,8 +9,8 @@
  *   streaming   one phoneme pushed at a time: how far the released frames
  *               lag behind the last pushed phoneme (phonemes, ms of speech)
  *               and the CPU time per push;
- *   memory      peak resident memory of a fresh process streaming 1 minute
- *               and 10 hours (and loading only), and the growth;
+ *   memory      peak resident memory of a fresh process loading only, then
+ *               streaming 1 minute, 1 hour and 10 hours, and the growth;
  *   start-up    loading the default database and the language tables;
  * with the machine, the compiler, the flags, the library version and the
  * exact command, then the goals of issue 8 and whether each is reached.
@@ -20,7 +20,8 @@
  *
  * Usage: emolip_bench [--hours H] [--reps N] [--quick] [--data-dir DIR]
  *                     [--out-dir DIR] [--cpu N] [--checksum]
- * Linux-specific parts (/proc, sched_setaffinity) degrade gracefully. */
+ * POSIX (fork, exec, clock_gettime); the Linux-specific parts (/proc, the
+ * CPU pinning) fall back to getrusage and "unknown" elsewhere. */
 #define _GNU_SOURCE /* clock_gettime, fork, sched_setaffinity, uname */
 
 #include "emolip.h"
@@ -282,7 +283,8 @@ typedef struct options {
     double hours;         /* speech per throughput run */
     int reps;             /* runs per throughput figure (the median is shown) */
     int loads;            /* loads per start-up figure */
-    double mem_short_s;   /* the two memory runs */
+    double mem_short_s;   /* the memory runs */
+    double mem_mid_s;
     double mem_long_s;
     double stream_s;      /* speech of the streaming runs */
     int quick;
@@ -298,7 +300,7 @@ static void usage(FILE *f)
             "usage: emolip_bench [options]\n"
             "  --hours H       speech per throughput run, in hours (default 1)\n"
             "  --reps N        runs per throughput figure; the median is shown "
-            "(default 5)\n"
+            "(default 9)\n"
             "  --quick         a smoke run: 36 s of speech, 1 run, short memory "
             "runs\n"
             "  --data-dir DIR  where data/default.emodb and lang_tables/ are\n"
@@ -328,9 +330,10 @@ static double parse_num(const char *opt, const char *s, double lo, double hi)
 static void parse_options(int argc, char **argv, options *o, double *child_s)
 {
     *o = (options){.hours = 1.0,
-                   .reps = 5,
+                   .reps = 9,
                    .loads = 200,
                    .mem_short_s = 60.0,
+                   .mem_mid_s = 3600.0,
                    .mem_long_s = 36000.0,
                    .stream_s = 3600.0,
                    .cpu = -1,
@@ -379,6 +382,7 @@ static void parse_options(int argc, char **argv, options *o, double *child_s)
             o->reps = 1;
         o->loads = 10;
         o->mem_short_s = 10.0;
+        o->mem_mid_s = 60.0;
         o->mem_long_s = 600.0;
         o->stream_s = 60.0;
     }
@@ -1137,9 +1141,11 @@ static void duration_text(double s, char *buf, size_t cap)
 
 static void bench_memory(const char *self, const options *o, figures *fig)
 {
-    double which[3] = {0.0, o->mem_short_s, o->mem_long_s};
-    mem_figure m[3];
-    for (int i = 0; i < 3; i++)
+    /* loading only, the short run, one between (is the growth flat?), the
+     * long run */
+    double which[4] = {0.0, o->mem_short_s, o->mem_mid_s, o->mem_long_s};
+    mem_figure m[4];
+    for (int i = 0; i < 4; i++)
         m[i] = measure_memory(self, o, which[i]);
     printf("\n## Memory\n\n");
     printf("Peak resident memory of a fresh process (this program run again) that\n"
@@ -1149,7 +1155,7 @@ static void bench_memory(const char *self, const options *o, figures *fig)
            PULL_BLOCK);
     printf("| speech streamed | frames | peak RSS VmHWM (KiB) | ru_maxrss (KiB) "
            "| process wall time (s) |\n|---|---:|---:|---:|---:|\n");
-    for (int i = 0; i < 3; i++) {
+    for (int i = 0; i < 4; i++) {
         char d[64], g[32];
         duration_text(which[i], d, sizeof d);
         printf("| %s | %s | %ld | %ld | %.3f |\n", d,
@@ -1158,11 +1164,11 @@ static void bench_memory(const char *self, const options *o, figures *fig)
     }
     char a[64], b[64];
     duration_text(which[1], a, sizeof a);
-    duration_text(which[2], b, sizeof b);
-    fig->growth_kib = (double)(m[2].hwm - m[1].hwm);
+    duration_text(which[3], b, sizeof b);
+    fig->growth_kib = (double)(m[3].hwm - m[1].hwm);
     printf("\nGrowth from %s to %s: %+ld KiB; above loading only: %+ld KiB "
            "(%s), %+ld KiB (%s).\n",
-           a, b, m[2].hwm - m[1].hwm, m[1].hwm - m[0].hwm, a, m[2].hwm - m[0].hwm, b);
+           a, b, m[3].hwm - m[1].hwm, m[1].hwm - m[0].hwm, a, m[3].hwm - m[0].hwm, b);
 }
 
 /* ------------------------------------------------------------------------ */
@@ -1259,10 +1265,15 @@ static void bench_startup(const emolip_db *db0, emolip_lang *const lang0[NLANGS]
 /* Goals                                                                    */
 /* ------------------------------------------------------------------------ */
 
-static void print_goals(const figures *fig)
+static void print_goals(const figures *fig, const options *o)
 {
-    char a[32], b[32];
+    char a[32], b[32], d1[64], d2[64];
+    duration_text(o->mem_short_s, d1, sizeof d1);
+    duration_text(o->mem_long_s, d2, sizeof d2);
     printf("\n## Goals (issue 8)\n\n");
+    if (o->quick)
+        printf("A --quick run is a smoke test: its runs are too short for the "
+               "figures to judge\nthe goals.\n\n");
     printf("| goal | measured | reached |\n|---|---:|---|\n");
     double rtf = fig->rtf[0][0];
     printf("| >= %s x real time, 25 fps, frames in memory | %s x | %s |\n",
@@ -1272,7 +1283,7 @@ static void print_goals(const figures *fig)
     printf("| >= %s x real time, 25 fps, writing a .fap file | %s x | %s |\n",
            grouped(GOAL_RTF_FAP, a, sizeof a), grouped(fap, b, sizeof b),
            fap >= GOAL_RTF_FAP ? "yes" : "**no**");
-    printf("| memory growth 1 min -> 10 h below %.0f KiB | %+.0f KiB | %s |\n",
+    printf("| memory growth %s -> %s below %.0f KiB | %+.0f KiB | %s |\n", d1, d2,
            GOAL_GROWTH_KIB, fig->growth_kib,
            fig->growth_kib < GOAL_GROWTH_KIB ? "yes" : "**no**");
     printf("| database load below %.0f ms (median) | %.3f ms | %s |\n", GOAL_LOAD_MS,
@@ -1311,9 +1322,14 @@ int main(int argc, char **argv)
         free_corpus();
         return rc;
     }
-    const char *self = "/proc/self/exe";
-    if (access(self, X_OK) != 0)
-        self = argv[0];
+    /* this program's own file, to run it again for the memory figures (the
+     * link resolved now: a tool such as valgrind may stand in between) */
+    char self[4096];
+    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n > 0)
+        self[n] = '\0';
+    else
+        snprintf(self, sizeof self, "%s", argv[0]);
 
     print_machine(argc, argv, &o);
     print_corpus();
@@ -1326,7 +1342,7 @@ int main(int argc, char **argv)
     bench_streaming(db, lang, &o);
     bench_memory(self, &o, &fig);
     bench_startup(db, lang, &o, &fig);
-    print_goals(&fig);
+    print_goals(&fig, &o);
     for (int l = 0; l < NLANGS; l++)
         emolip_lang_free(lang[l]);
     emolip_db_free(db);

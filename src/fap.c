@@ -42,15 +42,17 @@ void emo_fap_mask(const emo_rules *r, uint8_t mask[EMOLIP_NFAPS])
  * values never give, becomes 0 as lround's result did once cast. */
 static int32_t round_half_away(double x)
 {
-    if (!(x > -2147483647.0 && x < 2147483647.0)) /* rare: clamp, or NaN */
-        return x >= 2147483647.0 ? 2147483647 : x <= -2147483647.0 ? -2147483647 : 0;
+    if (!(x > -2147483647.0 && x < 2147483647.0)) { /* rare */
+        if (x >= 2147483647.0)
+            return 2147483647;
+        if (x <= -2147483647.0)
+            return -2147483647;
+        return 0; /* NaN */
+    }
     int32_t i = (int32_t)x;
     double frac = x - (double)i;
-    if (frac >= 0.5)
-        i++;
-    else if (frac <= -0.5)
-        i--;
-    return i;
+    /* without branches: the fraction's side is as good as random */
+    return i + (frac >= 0.5) - (frac <= -0.5);
 }
 
 /* Adds d mm, in MNS units, to three FAPs. */
@@ -66,9 +68,9 @@ void emo_fap_plan_init(emo_fap_plan *plan, const emo_rules *r,
     for (int u = 0; u < 3; u++)
         plan->unit[u] = 1024.0 / fapu[u];
     /* Every FAP emo_fap_compute_planned may write: the mapping's, those of
-     * the rules (mask) and the inner lips that rule 1 moves back. FAPs 16
-     * and 17 are only scaled by rule 3, so they move only if mapped. Every
-     * other FAP stays exactly 0 and need not be rounded. */
+     * the rules (mask) and the inner lips that rule 1 moves back (FAPs 16
+     * and 17, which rule 3 only scales, move only if mapped). Every other
+     * FAP stays exactly 0 and is not rounded. */
     uint8_t moved[EMOLIP_NFAPS];
     emo_fap_mask(r, moved);
     for (int i = 0; i < 3; i++) {
@@ -94,6 +96,16 @@ void emo_fap_compute_planned(const emo_fap_plan *plan, const emo_rules *r,
                              const double lip[EMO_NL], double ratio, double tau,
                              int correlation, int32_t fap[EMOLIP_NFAPS])
 {
+    /* At rest (a sixth of the frames of speech: pauses, the two ends) every
+     * FAP is 0: the mapping gives zeros and no rule moves a face at rest. */
+    int rest = 1;
+    for (int p = 0; p < EMO_NL; p++)
+        rest &= lip[p] == 0.0;
+    if (rest) {
+        memset(fap, 0, EMOLIP_NFAPS * sizeof *fap);
+        return;
+    }
+
     const double *unit = plan->unit; /* FAP units per mm for MNS, MW, ENS */
     double f[EMOLIP_NFAPS] = {0};
     for (int i = 0; i < r->nfapmap; i++) {

@@ -434,42 +434,40 @@ static int queue_infos(emolip_session *s)
                 if (s->tr[p].posted < g->pt0[p] + g->npts)
                     return 0;
         }
-        if (s->info) {
-            if (grow((void **)&s->infoq, &s->infocap, s->ninfo + 1, sizeof *s->infoq))
-                return -1;
-            emolip_phoneme_info *in = &s->infoq[s->ninfo++];
-            memset(in, 0, sizeof *in);
-            in->index = first->phoneme;
-            in->start = first->start;
-            in->kind = first->kind;
-            in->source = first->source;
-            in->nvisemes = first->kind == EMOLIP_KIND_PAUSE ? 0 : (int32_t)nparts;
-            in->viseme[0] = in->viseme[1] = -1;
-            in->context[0] = first->ctx[0];
-            in->context[1] = first->ctx[1];
-            in->stressed = first->stressed;
-            in->rate_factor = first->rate;
-            for (int p = 0; p < EMO_NL; p++)
-                in->k[p] = first->k[p];
-            double dur = 0.0;
-            int nt = 0;
-            for (int64_t j = 0; j < nparts; j++) {
-                emo_seg *g = seg_at(s, s->info_seg + j);
-                dur += g->dur;
-                in->viseme[j] = g->viseme;
-                for (int p = 0; p < EMO_NL; p++) {
-                    for (int i = 0; i < g->npts; i++) {
-                        const track_pt *tp = pt_at(&s->tr[p], g->pt0[p] + i);
-                        in->target_time[p][nt + i] = tp->t;
-                        in->target_value[p][nt + i] = tp->q;
-                    }
+        if (grow((void **)&s->infoq, &s->infocap, s->ninfo + 1, sizeof *s->infoq))
+            return -1;
+        emolip_phoneme_info *in = &s->infoq[s->ninfo++];
+        memset(in, 0, sizeof *in);
+        in->index = first->phoneme;
+        in->start = first->start;
+        in->kind = first->kind;
+        in->source = first->source;
+        in->nvisemes = first->kind == EMOLIP_KIND_PAUSE ? 0 : (int32_t)nparts;
+        in->viseme[0] = in->viseme[1] = -1;
+        in->context[0] = first->ctx[0];
+        in->context[1] = first->ctx[1];
+        in->stressed = first->stressed;
+        in->rate_factor = first->rate;
+        for (int p = 0; p < EMO_NL; p++)
+            in->k[p] = first->k[p];
+        double dur = 0.0;
+        int nt = 0;
+        for (int64_t j = 0; j < nparts; j++) {
+            emo_seg *g = seg_at(s, s->info_seg + j);
+            dur += g->dur;
+            in->viseme[j] = g->viseme;
+            for (int p = 0; p < EMO_NL; p++) {
+                for (int i = 0; i < g->npts; i++) {
+                    const track_pt *tp = pt_at(&s->tr[p], g->pt0[p] + i);
+                    in->target_time[p][nt + i] = tp->t;
+                    in->target_value[p][nt + i] = tp->q;
                 }
-                nt += g->npts;
             }
-            in->duration = dur;
-            in->ntargets = nt;
-            emo_strlcpy(in->symbol, first->symbol, sizeof in->symbol);
+            nt += g->npts;
         }
+        in->duration = dur;
+        in->ntargets = nt;
+        emo_strlcpy(in->symbol, first->symbol, sizeof in->symbol);
         s->info_seg += nparts;
     }
     return 0;

@@ -55,10 +55,12 @@ int emo_read_file(const char *path, char **data, size_t *len, char *err,
     for (;;) {
         if (n == cap) {
             /* Once the first block is full, a seekable file tells its size:
-             * one over the limit is refused before it is read and buffered
-             * (pipes, which cannot seek, are read up to the limit). Not
-             * before the first read, which is what fails on a directory. */
-            if (n == FIRST_BLOCK && fseek(f, 0, SEEK_END) == 0) {
+             * one over the limit is refused before it is read and buffered.
+             * Not before the first read, which is what fails on a directory;
+             * and only when ftell works, as a failed fseek on a pipe would
+             * drop what the stream had buffered (pipes are read up to the
+             * limit instead). */
+            if (n == FIRST_BLOCK && ftell(f) >= 0 && fseek(f, 0, SEEK_END) == 0) {
                 long size = ftell(f);
                 if (size > (long)EMO_MAX_FILE_BYTES) {
                     free(buf);

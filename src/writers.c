@@ -237,7 +237,7 @@ static size_t fap_frame_text(char *p0, const emolip_frame *f)
 {
     char *p = p0;
     for (int i = 0; i < EMOLIP_NFAPS; i++) {
-        *p++ = f->mask[i] ? '1' : '0';
+        *p++ = (char)('0' + f->mask[i]); /* 0 or 1: fap_frame_ok checked */
         *p++ = ' ';
     }
     p[-1] = '\n'; /* the last blank */

@@ -40,3 +40,29 @@ if(EMOLIP_TSAN)
     set_property(TARGET emolip PROPERTY LINK_OPTIONS ${emolip_tsan_link_options})
   endif()
 endif()
+
+# --- The command-line program on hostile input ---------------------------------
+#   cli_hostile_unknown_symbols  200000 distinct symbols no table lists: one
+#                                warning each for the first few, then one
+#                                line; finishes in about a second (was
+#                                quadratic: minutes)
+#   cli_hostile_textgrid_count   a TextGrid that declares ten million tiers
+#                                in a few bytes: refused at once, exit 2 (it
+#                                made the reader allocate gigabytes)
+if(TARGET emolip_cli)
+  set(EMOLIP_HOSTILE_DIR ${CMAKE_CURRENT_BINARY_DIR}/hostile)
+  file(MAKE_DIRECTORY ${EMOLIP_HOSTILE_DIR})
+  add_test(NAME cli_hostile_unknown_symbols
+    COMMAND sh -c "awk 'BEGIN { for (i = 0; i < 200000; i++) printf \"zq%d\\t5\\n\", i }' > unknown.tsv && \"$0\" synth -q unknown.tsv -o unknown.csv && test -s unknown.csv"
+            $<TARGET_FILE:emolip_cli>
+    WORKING_DIRECTORY ${EMOLIP_HOSTILE_DIR})
+  set_tests_properties(cli_hostile_unknown_symbols PROPERTIES
+    LABELS "hostile;cli" TIMEOUT 120)
+  add_test(NAME cli_hostile_textgrid_count
+    COMMAND sh -c "printf 'File type = \"ooTextFile\"\\nObject class = \"TextGrid\"\\n0\\n1\\n<exists>\\n10000000\\n' > count.TextGrid; \"$0\" synth count.TextGrid -o count.csv; test $? -eq 2"
+            $<TARGET_FILE:emolip_cli>
+    WORKING_DIRECTORY ${EMOLIP_HOSTILE_DIR})
+  set_tests_properties(cli_hostile_textgrid_count PROPERTIES
+    LABELS "hostile;cli" TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "count.TextGrid:6: the number of tiers \\(10000000\\) is more than the rest of the file holds")
+endif()

@@ -12,6 +12,11 @@
  *   festival.c  the say command: Festival as the phoneme front end
  *   plot.c      the plot command: SVG of the labial parameters
  *   info.c      the info and check commands
+ *   builddb.c   the build-db command: a database from measured curves
+ *   evaluate.c  the evaluate command: generated against measured curves
+ *   measured.c  measured curves (CSV), label segments, rest offsets
+ *   render.c    the render command: the face in SVG, the HTML player
+ *               (face.c the face and its FAPs, player.c the page)
  */
 #ifndef EMOLIP_CLI_H
 #define EMOLIP_CLI_H
@@ -143,7 +148,12 @@ enum cli_command {
     CLI_CMD_SYNTH = 1 << 1,
     CLI_CMD_PLOT = 1 << 2,
     CLI_CMD_INFO = 1 << 3,
-    CLI_CMD_CHECK = 1 << 4
+    CLI_CMD_CHECK = 1 << 4,
+    CLI_CMD_RENDER = 1 << 5, /* render.c */
+    /* build-db and evaluate (builddb.c, evaluate.c): high bits, clear of
+       the commands added after check */
+    CLI_CMD_BUILDDB = 1 << 12,
+    CLI_CMD_EVALUATE = 1 << 13
 };
 
 enum cli_out_format {
@@ -167,6 +177,18 @@ typedef struct cli_settings {
     double fapu[3];       /* MNS0, MW0, ENS0 in mm */
 } cli_settings;
 
+/* The options of render, parsed by cli_render_option (render.c). */
+typedef struct cli_render_opts {
+    const char *frames; /* --frame LIST */
+    const char *times;  /* --time LIST */
+    const char *html;   /* --html FILE */
+    int sheet;          /* --sheet */
+    long every, count;  /* --every N, --count N; 0: not given */
+    int crop;           /* --crop: 0 default, 1 full, 2 lower */
+    int profile;        /* --profile */
+    int points;         /* --points */
+} cli_render_opts;
+
 typedef struct cli_opts {
     int command;            /* enum cli_command */
     const char *db;         /* --db */
@@ -184,6 +206,15 @@ typedef struct cli_opts {
     const char *compare_emotion; /* --compare */
     const char *compare_with;    /* --compare-with */
     const char *title;      /* --title */
+    const char *base;       /* build-db --base */
+    const char *merge;      /* build-db --merge */
+    const char *report;     /* build-db --report */
+    const char *style;      /* build-db --style */
+    const char *rest;       /* build-db, evaluate --rest */
+    const char *span;       /* evaluate --span */
+    const char *json;       /* evaluate --json */
+    const char *svg;        /* evaluate --svg */
+    cli_render_opts render; /* render's own options (render.c) */
     int quiet;              /* -q */
     int verbose;            /* -v */
     int help;               /* -h, --help */
@@ -201,6 +232,8 @@ int cli_parse_options(cli_opts *o, int command, int argc, char **argv);
 int cli_parse_settings(cli_settings *s, const char *spec);
 /* A label for a settings list (for plot legends). */
 void cli_describe_settings(const cli_settings *s, char *buf, size_t cap);
+/* The handler of render's options in the option table (render.c). */
+int cli_render_option(cli_opts *o, const char *opt, const char *arg);
 /* Prints the options of a command, for --help. */
 void cli_print_options(FILE *f, int command);
 /* The command's name ("synth") for messages. */
@@ -309,5 +342,8 @@ int cli_cmd_say(const cli_opts *o);
 int cli_cmd_plot(const cli_opts *o);
 int cli_cmd_info(const cli_opts *o);
 int cli_cmd_check(const cli_opts *o);
+int cli_cmd_build_db(const cli_opts *o);  /* builddb.c */
+int cli_cmd_evaluate(const cli_opts *o);  /* evaluate.c */
+int cli_cmd_render(const cli_opts *o);    /* render.c */
 
 #endif /* EMOLIP_CLI_H */

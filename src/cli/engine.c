@@ -248,12 +248,29 @@ static const char *resolve(const cli_run *r, const char *symbol)
     return symbol;
 }
 
+/* Bytes of symbols remembered for the warnings. Each phoneme that falls
+ * back scans them, so an unbounded list made a file of distinct unknown
+ * symbols quadratic (40000 of them took 14 s; see docs/ROBUSTNESS.md). */
+#define MAX_WARNED_BYTES 4096
+
 static int already_warned(cli_run *r, const char *symbol)
 {
+    if (r->warned.len > MAX_WARNED_BYTES)
+        return 1; /* the list is full, and the user was told */
     for (size_t i = 0; i < r->warned.len; i += strlen(r->warned.data + i) + 1)
         if (strcmp(r->warned.data + i, symbol) == 0)
             return 1;
-    cli_buf_add(&r->warned, symbol, strlen(symbol) + 1);
+    size_t n = strlen(symbol) + 1;
+    if (r->warned.len + n > MAX_WARNED_BYTES) {
+        cli_warning("more symbols fall back to other visemes; they are not "
+                    "listed one by one");
+        /* past the limit: from now on every symbol counts as warned */
+        while (r->warned.len <= MAX_WARNED_BYTES)
+            if (cli_buf_add(&r->warned, "", 1) != 0)
+                break;
+        return 1;
+    }
+    cli_buf_add(&r->warned, symbol, n);
     return 0;
 }
 

@@ -36,6 +36,17 @@ static const command commands[] = {
      "time, in millimetres, with the phoneme segmentation, as an SVG image.\n"
      "--compare EMOTION or --compare-with SETTINGS overlays a second run,\n"
      "dashed (the paper's Figure 5: --compare joy).\n"},
+    {"render", CLI_CMD_RENDER, cli_cmd_render,
+     "[OPTIONS] FILE [FILE2] [-o FILE.svg] [--html FILE.html]",
+     "draw the face: SVG frames, a contact sheet, an HTML player",
+     "Draws a neutral 2-D face deformed by the lip, jaw and nose FAPs of an\n"
+     "animation: FILE is a .fap file, the JSON output of synth or say, or\n"
+     "phonemes (any synth input), which are animated with the options as\n"
+     "synth would. Writes one SVG per --frame or --time, a contact sheet\n"
+     "(--sheet, the default: frames with the phoneme under each), and with\n"
+     "--html a self-contained player page (play, pause, scrubbing, the audio\n"
+     "of --wav in sync). A second FILE, or --compare EMOTION, is shown side\n"
+     "by side. The face, its FAPU and the player: docs/RENDER.md.\n"},
     {"info", CLI_CMD_INFO, cli_cmd_info, "[--db PATH] [--lang L]",
      "show what a database and a language table hold",
      "Prints the database's name, format version, provenance, emotions,\n"
@@ -46,6 +57,28 @@ static const command commands[] = {
      "Loads each FILE as the kind of data its first line names (emolip-db,\n"
      "emolip-lang, emolip-emotion) and prints 'FILE: ok' or the errors.\n"
      "Exits 0 when every file is valid, 2 otherwise.\n"},
+    {"build-db", CLI_CMD_BUILDDB, cli_cmd_build_db,
+     "[OPTIONS] CURVES LABELS [CURVES LABELS...] [-o FILE.emodb]",
+     "build a viseme database from measured lip curves",
+     "Extracts the target points of one emotion (--emotion, default neutral)\n"
+     "from measured curves (CSV: time and any of ULH LLH JAW LW UP LP LC in mm)\n"
+     "and their phone labels, one pair of files per recording, as the paper\n"
+     "does: for a vowel the apex and the two points halfway to its edges, for\n"
+     "a consonant its extremum in each vowel context; tokens are averaged.\n"
+     "Writes a complete database (-o, default standard output) or puts the\n"
+     "emotion into an existing one (--merge). Visemes, rules and whatever the\n"
+     "recordings lack come from --base; a coverage report says what was\n"
+     "filled and how. Reference: docs/CLI.md, docs/EVALUATION.md.\n"},
+    {"evaluate", CLI_CMD_EVALUATE, cli_cmd_evaluate,
+     "[OPTIONS] CURVES LABELS [--json FILE] [--svg FILE]",
+     "compare generated lip curves with measured ones",
+     "Generates the curves of the labelled phonemes with their measured\n"
+     "durations and compares them with the measured curves, per parameter\n"
+     "present and for the lip opening (ULH + LLH): Pearson r and RMSE after\n"
+     "removing the measured rest offset. Prints a table (-o FILE, default\n"
+     "standard output); --json and --svg also write the results and a figure\n"
+     "of measured against generated curves with the segmentation.\n"
+     "--no-coarticulation gives the baseline without the rules.\n"},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 
@@ -70,7 +103,7 @@ static void print_program_help(FILE *f)
           "Commands:\n",
           f);
     for (size_t i = 0; i < NCOMMANDS; i++)
-        fprintf(f, "  %-8s%s\n", commands[i].name, commands[i].summary);
+        fprintf(f, "  %-10s%s\n", commands[i].name, commands[i].summary);
     fputs("\n"
           "Options:\n"
           "  -h, --help     show this help and exit\n"
@@ -82,6 +115,7 @@ static void print_program_help(FILE *f)
           "  emolip say --lang it --emotion joy -o mostra.fap mostra\n"
           "  emolip synth --format csv utterance.TextGrid\n"
           "  emolip plot --compare joy aba.segs -o aba.svg\n"
+          "  emolip render --compare joy --html mamma.html mamma.segs\n"
           "\n"
           "Exit status: 0 success, 1 runtime failure, 2 bad usage or input.\n"
           "Reference: docs/CLI.md.\n",

@@ -9,10 +9,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define ENGINE (CLI_CMD_SAY | CLI_CMD_SYNTH | CLI_CMD_PLOT)
+#define ENGINE (CLI_CMD_SAY | CLI_CMD_SYNTH | CLI_CMD_PLOT | CLI_CMD_RENDER)
 #define WRITER (CLI_CMD_SAY | CLI_CMD_SYNTH)
-#define READER (CLI_CMD_SYNTH | CLI_CMD_PLOT)
-#define ALL (ENGINE | CLI_CMD_INFO | CLI_CMD_CHECK)
+/* build-db and evaluate read measured curves and their labels. */
+#define MEASURED (CLI_CMD_BUILDDB | CLI_CMD_EVALUATE)
+#define READER (CLI_CMD_SYNTH | CLI_CMD_PLOT | MEASURED | CLI_CMD_RENDER)
+#define ALL (ENGINE | CLI_CMD_INFO | CLI_CMD_CHECK | MEASURED)
 
 typedef int (*apply_fn)(cli_opts *o, const char *opt, const char *arg);
 
@@ -284,6 +286,23 @@ static int opt_title(cli_opts *o, const char *opt, const char *arg)
     return CLI_EXIT_OK;
 }
 
+/* The options of build-db and evaluate: kept as given, checked there. */
+static int opt_measured(cli_opts *o, const char *opt, const char *arg)
+{
+    if (!*arg)
+        return bad_value(opt, arg, "a value");
+    const char **field = strcmp(opt, "--base") == 0     ? &o->base
+                         : strcmp(opt, "--merge") == 0  ? &o->merge
+                         : strcmp(opt, "--report") == 0 ? &o->report
+                         : strcmp(opt, "--style") == 0  ? &o->style
+                         : strcmp(opt, "--rest") == 0   ? &o->rest
+                         : strcmp(opt, "--span") == 0   ? &o->span
+                         : strcmp(opt, "--json") == 0   ? &o->json
+                                                        : &o->svg;
+    *field = arg;
+    return CLI_EXIT_OK;
+}
+
 static int opt_quiet(cli_opts *o, const char *opt, const char *arg)
 {
     (void)opt, (void)arg;
@@ -306,36 +325,38 @@ static int opt_help(cli_opts *o, const char *opt, const char *arg)
 }
 
 static const option options[] = {
-    {"db", 0, "PATH", ENGINE | CLI_CMD_INFO, opt_db,
+    {"db", 0, "PATH", ENGINE | CLI_CMD_INFO | CLI_CMD_EVALUATE, opt_db,
      "viseme database (default: the installed default.emodb)"},
-    {"lang", 0, "it|en|fr|PATH", ENGINE | CLI_CMD_INFO, opt_lang,
+    {"lang", 0, "it|en|fr|PATH", ENGINE | CLI_CMD_INFO | MEASURED, opt_lang,
      "language table: a name in lang_tables/ or a file (default: it)"},
-    {"emotion", 0, "NAME|FILE", ENGINE, opt_emotion,
+    {"emotion", 0, "NAME|FILE", ENGINE | MEASURED, opt_emotion,
      "a recorded emotion (neutral joy surprise fear anger disgust sadness), "
-     "an emotion in data/emotions (light-joy) or a .emo matrix file"},
-    {"tension", 0, "LEVEL", ENGINE, opt_tension,
+     "an emotion in data/emotions (light-joy) or a .emo matrix file "
+     "(build-db: a recorded emotion)"},
+    {"tension", 0, "LEVEL", ENGINE | CLI_CMD_EVALUATE, opt_tension,
      "light, normal or strong, or a number from -1 to 1 (default: normal)"},
-    {"articulation", 0, "LEVEL", ENGINE, opt_articulation,
+    {"articulation", 0, "LEVEL", ENGINE | CLI_CMD_EVALUATE, opt_articulation,
      "hypo, medium or hyper, or a number from -1 to 1 (default: medium)"},
-    {"rate", 0, "auto|VALUE", ENGINE, opt_rate,
+    {"rate", 0, "auto|VALUE", ENGINE | CLI_CMD_EVALUATE, opt_rate,
      "speech rate: from the durations, or VALUE (0.1 to 10) times the "
      "recorded rate (default: auto)"},
-    {"fps", 0, "N", ENGINE, opt_fps,
-     "frames per second, 1 to 1000 (default: 25; plot: 100)"},
+    {"fps", 0, "N", ENGINE | CLI_CMD_EVALUATE, opt_fps,
+     "frames per second, 1 to 1000 (default: 25; plot: 100; evaluate: 1000)"},
     {"fapu", 0, "MNS0,MW0,ENS0", ENGINE, opt_fapu,
      "the face's mouth-nose separation, mouth width and eye-nose separation "
      "in mm (default: the database's)"},
-    {"no-coarticulation", 0, NULL, ENGINE, opt_no_coarticulation,
+    {"no-coarticulation", 0, NULL, ENGINE | CLI_CMD_EVALUATE,
+     opt_no_coarticulation,
      "each phoneme's own targets only (a baseline)"},
     {"no-correlation", 0, NULL, ENGINE, opt_no_correlation,
      "leave out the FAP correlation rules"},
     {"format", 0, "FORMAT", WRITER, opt_format,
      "fap, csv, json or targets (default: from the -o extension, else fap)"},
-    {"output", 'o', "FILE", ENGINE, opt_output,
+    {"output", 'o', "FILE", ENGINE | MEASURED, opt_output,
      "write to FILE (default and '-': standard output)"},
-    {"name", 0, "NAME", WRITER, opt_name,
+    {"name", 0, "NAME", WRITER | CLI_CMD_BUILDDB, opt_name,
      "the name in the .fap header (default: the output file's name, else "
-     "emolip)"},
+     "emolip); build-db: the database's name"},
     {"in-format", 0, "FORMAT", READER, opt_in_format,
      "input format: segs, lab, pho, textgrid or tsv (default: from the "
      "extension)"},
@@ -344,15 +365,65 @@ static const option options[] = {
      "else the last interval tier)"},
     {"voice", 0, "VOICE", CLI_CMD_SAY, opt_voice,
      "Festival voice (default: lp_diphone for it, kal_diphone for en)"},
-    {"wav", 0, "FILE", CLI_CMD_SAY, opt_wav,
-     "also write the audio, in step with the frames, as a WAV file"},
-    {"compare", 0, "EMOTION", CLI_CMD_PLOT, opt_compare,
-     "overlay a second run with this emotion, dashed"},
-    {"compare-with", 0, "SETTINGS", CLI_CMD_PLOT, opt_compare_with,
+    {"wav", 0, "FILE", CLI_CMD_SAY | CLI_CMD_RENDER, opt_wav,
+     "also write the audio, in step with the frames, as a WAV file; render: "
+     "the audio the --html page plays in sync"},
+    {"compare", 0, "EMOTION", CLI_CMD_PLOT | CLI_CMD_RENDER, opt_compare,
+     "overlay a second run with this emotion, dashed; render: show it side "
+     "by side"},
+    {"compare-with", 0, "SETTINGS",
+     CLI_CMD_PLOT | CLI_CMD_EVALUATE | CLI_CMD_RENDER,
+     opt_compare_with,
      "overlay a second run with these settings, dashed: key=value,... with "
      "keys emotion tension articulation rate fapu coarticulation "
      "correlation"},
-    {"title", 0, "TEXT", CLI_CMD_PLOT, opt_title, "title of the plot"},
+    {"title", 0, "TEXT", CLI_CMD_PLOT | CLI_CMD_EVALUATE | CLI_CMD_RENDER,
+     opt_title, "title of the plot (render: of the drawing or page)"},
+    /* build-db and evaluate; their values are checked by the commands */
+    {"base", 0, "DB", CLI_CMD_BUILDDB, opt_measured,
+     "database giving the visemes, rules and missing targets (default: the "
+     "installed default.emodb; with --merge, the merged database)"},
+    {"merge", 0, "DB", CLI_CMD_BUILDDB, opt_measured,
+     "put the emotion into this database, replacing it if present (written "
+     "in place unless -o is given)"},
+    {"style", 0, "auto|vcv|continuous", CLI_CMD_BUILDDB, opt_measured,
+     "how the recordings were made: 'VCV items between pauses, or continuous "
+     "speech (default: auto, per file)"},
+    {"report", 0, "FILE", CLI_CMD_BUILDDB, opt_measured,
+     "write the coverage report to FILE (default: standard error)"},
+    {"rest", 0, "SPEC", MEASURED, opt_measured,
+     "rest offset of the measured curves: none, pause, auto or START,END in "
+     "seconds (default: build-db none, evaluate auto)"},
+    {"span", 0, "speech|all", CLI_CMD_EVALUATE, opt_measured,
+     "compare from the first to the last phoneme that is not a pause, or "
+     "everything labelled (default: speech)"},
+    {"json", 0, "FILE", CLI_CMD_EVALUATE, opt_measured,
+     "also write the results as JSON"},
+    {"svg", 0, "FILE", CLI_CMD_EVALUATE, opt_measured,
+     "also draw measured against generated curves as SVG"},
+    /* render; its values are checked by cli_render_option (render.c) */
+    {"frame", 0, "N[,N|A-B...]", CLI_CMD_RENDER, cli_render_option,
+     "draw these frames (from 0), one SVG each"},
+    {"time", 0, "T[,T...]", CLI_CMD_RENDER, cli_render_option,
+     "draw the frames shown at these times, in seconds"},
+    {"sheet", 0, NULL, CLI_CMD_RENDER, cli_render_option,
+     "draw a contact sheet: frames along the utterance with the phoneme under "
+     "each (the default without --frame, --time or --html)"},
+    {"every", 0, "N", CLI_CMD_RENDER, cli_render_option,
+     "contact sheet: every Nth frame"},
+    {"count", 0, "N", CLI_CMD_RENDER, cli_render_option,
+     "contact sheet: N frames spread over the utterance (default: every frame "
+     "up to 30, else 30)"},
+    {"html", 0, "FILE", CLI_CMD_RENDER, cli_render_option,
+     "write a self-contained HTML player: play, pause, scrub, the audio of "
+     "--wav in sync"},
+    {"crop", 0, "full|lower", CLI_CMD_RENDER, cli_render_option,
+     "the whole face or its lower part (default: full for frames, lower for "
+     "the sheet)"},
+    {"profile", 0, NULL, CLI_CMD_RENDER, cli_render_option,
+     "also draw the side view (lip protrusion)"},
+    {"points", 0, NULL, CLI_CMD_RENDER, cli_render_option,
+     "mark the MPEG-4 feature points"},
     {"quiet", 'q', NULL, ALL, opt_quiet, "no warnings and no progress line"},
     {"verbose", 'v', NULL, ALL, opt_verbose,
      "also warn where the table's nearest-viseme fallback chose a viseme"},
@@ -368,6 +439,9 @@ const char *cli_command_name(int command)
     case CLI_CMD_PLOT: return "plot";
     case CLI_CMD_INFO: return "info";
     case CLI_CMD_CHECK: return "check";
+    case CLI_CMD_BUILDDB: return "build-db";
+    case CLI_CMD_EVALUATE: return "evaluate";
+    case CLI_CMD_RENDER: return "render";
     default: return "?";
     }
 }

@@ -100,10 +100,12 @@ void cli_utt_free(cli_utt *u)
 
 double cli_utt_seconds(const cli_utt *u)
 {
-    int64_t t = 0;
+    /* summed as doubles: a reader accepts up to 1e17 ticks a phoneme, and
+     * 93 of them overflowed an int64 (exact below 2^53 ticks, 28 years) */
+    double t = 0.0;
     for (size_t i = 0; i < u->n; i++)
-        t += u->phone[i].ticks;
-    return (double)t / (double)CLI_TICKS_PER_SECOND;
+        t += (double)u->phone[i].ticks;
+    return t / (double)CLI_TICKS_PER_SECOND;
 }
 
 /* ---- what every reader shares ---- */

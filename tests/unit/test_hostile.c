@@ -16,6 +16,9 @@
  *   misuse    NULL everywhere, push after finish, pull before push, settings
  *             after push, pull_info without EMOLIP_PARAM_INFO
  * Files are generated in the build tree and removed. */
+#if defined(__unix__)
+#define _POSIX_C_SOURCE 200809L /* mkfifo, fork: reading from a pipe */
+#endif
 #include "check.h"
 #include "emolip.h"
 #include "internal.h"
@@ -24,6 +27,14 @@
 #include <stdint.h>
 #if defined(__GLIBC__)
 #include <malloc.h>
+#endif
+#if defined(__unix__)
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
 #endif
 
 static emolip_db *db;
@@ -302,15 +313,16 @@ static void test_huge(void)
         CHECK_STATUS(load_file(k, path, err, sizeof err), EMOLIP_ERR_LIMIT);
         CHECK_CONTAINS(err, "larger than 67108864 bytes");
     }
-    /* exactly at the limit: read (and here refused as binary: zeros) */
+    /* exactly at the limit: read (and then refused: 64 MiB of zeros make
+     * one overlong first line) */
     f = fopen(path, "wb");
     CHECK(f != NULL);
     if (f) {
         CHECK(fseek(f, (long)EMO_MAX_FILE_BYTES - 1, SEEK_SET) == 0);
         CHECK(fputc('\n', f) == '\n');
         CHECK(fclose(f) == 0);
-        CHECK_STATUS(load_file(2, path, err, sizeof err), EMOLIP_ERR_PARSE);
-        CHECK_CONTAINS(err, ":1: NUL byte");
+        CHECK_STATUS(load_file(2, path, err, sizeof err), EMOLIP_ERR_LIMIT);
+        CHECK_CONTAINS(err, "hostile_huge:1: line longer than 4096 bytes");
     }
     remove(path);
     /* the same length in memory: refused before it is read (the pages are
@@ -337,6 +349,66 @@ static void test_huge(void)
         CHECK_CONTAINS(err, EMOLIP_BINARY_DIR);
     }
     CHECK_STATUS(load_file(0, NULL, err, sizeof err), EMOLIP_ERR_ARG);
+}
+
+/* A pipe cannot tell its size: it is read up to the limit. */
+static void test_pipe(void)
+{
+#if defined(__unix__)
+    char err[256], path[1024];
+    tmp_path(path, sizeof path, "fifo");
+    remove(path);
+    if (mkfifo(path, 0600) != 0) {
+        printf("test_hostile: no FIFO here, pipe not tested\n");
+        return;
+    }
+    for (int huge = 0; huge <= 1; huge++) {
+        fflush(NULL);
+        pid_t pid = fork();
+        if (pid == 0) {
+            /* the writer: the database (larger than the first block read),
+             * or 70 MB until the reader gives up */
+            signal(SIGPIPE, SIG_DFL);
+            FILE *w = fopen(path, "wb");
+            if (!w)
+                _exit(1);
+            if (!huge) {
+                /* in pieces, as a program writing as it goes would, so
+                 * that the reader's stream buffers part of a piece */
+                struct timespec pause = {0, 200000};
+                for (size_t i = 0; i < db_len; i += 3000) {
+                    fwrite(db_text + i, 1, db_len - i < 3000 ? db_len - i : 3000, w);
+                    fflush(w);
+                    nanosleep(&pause, NULL);
+                }
+            } else {
+                static char block[65536];
+                memset(block, 'x', sizeof block);
+                for (int i = 0; i < 70 * 16; i++)
+                    if (fwrite(block, 1, sizeof block, w) != sizeof block)
+                        break;
+            }
+            fclose(w);
+            _exit(0);
+        }
+        CHECK(pid > 0);
+        if (pid <= 0)
+            break;
+        emolip_db *x = NULL;
+        int rc = emolip_db_load(&x, path, err, sizeof err);
+        if (!huge) {
+            CHECK_MSG(rc == EMOLIP_OK, "%s", err);
+            CHECK(x && same_db(x, db));
+        } else {
+            CHECK_STATUS(rc, EMOLIP_ERR_LIMIT);
+            CHECK_CONTAINS(err, "larger than 67108864 bytes");
+        }
+        emolip_db_free(x);
+        int status;
+        waitpid(pid, &status, 0);
+    }
+    remove(path);
+#endif
 }
 
 static void test_long_lines(void)
@@ -1070,6 +1142,7 @@ int main(void)
     test_truncated();
     test_binary();
     test_huge();
+    test_pipe();
     test_long_lines();
     test_line_ends();
     test_latin1();

@@ -1,0 +1,1319 @@
+/* render.c: the render command. Draws the face of face.c deformed by the
+ * FAPs of an animation: one SVG per chosen frame (--frame, --time), a
+ * contact sheet of frames along the utterance with the phoneme under each
+ * (--sheet, the default), and a self-contained HTML player (--html, in
+ * player.c). The animation comes from a .fap file, from the program's JSON
+ * output, or from phonemes through the engine, as synth would make it; a
+ * second input, or --compare / --compare-with on phonemes, is shown side
+ * by side with the first.
+ *
+ * Every face is a nested <svg class="face-view front|side"> in mm (y down)
+ * holding <g class="face" data-frame data-time data-phoneme data-opening>,
+ * so the geometry can be read back from the file (tests/render). */
+#define _POSIX_C_SOURCE 200809L
+#include "face.h"
+#include "render.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_FRAMES 10000000  /* about 4.6 days at 25 fps */
+#define MAX_CHOSEN 100000    /* frames in one --frame / --time list */
+#define DEFAULT_CELLS 30     /* contact sheet cells without --every/--count */
+
+/* ---- options (the table is in options.c) ---- */
+
+static int positive(const char *opt, const char *arg, long *out)
+{
+    long long v;
+    if (cli_parse_integer(arg, &v) != 0 || v < 1 || v > MAX_FRAMES)
+        return cli_error(CLI_EXIT_USAGE, "%s: '%s' is not a whole number "
+                         "from 1 to %d", opt, arg, MAX_FRAMES);
+    *out = (long)v;
+    return CLI_EXIT_OK;
+}
+
+int cli_render_option(cli_opts *o, const char *opt, const char *arg)
+{
+    cli_render_opts *r = &o->render;
+    const char *name = opt + strspn(opt, "-");
+    if (strcmp(name, "frame") == 0) {
+        if (!*arg)
+            return cli_error(CLI_EXIT_USAGE, "%s: give frame numbers", opt);
+        r->frames = arg; /* checked when the frame count is known */
+    } else if (strcmp(name, "time") == 0) {
+        if (!*arg)
+            return cli_error(CLI_EXIT_USAGE, "%s: give times in seconds", opt);
+        r->times = arg;
+    } else if (strcmp(name, "html") == 0) {
+        if (!*arg)
+            return cli_error(CLI_EXIT_USAGE, "%s: '' is not a file name", opt);
+        r->html = arg;
+    } else if (strcmp(name, "sheet") == 0) {
+        r->sheet = 1;
+    } else if (strcmp(name, "every") == 0) {
+        return positive(opt, arg, &r->every);
+    } else if (strcmp(name, "count") == 0) {
+        return positive(opt, arg, &r->count);
+    } else if (strcmp(name, "crop") == 0) {
+        if (cli_strcasecmp(arg, "full") == 0)
+            r->crop = 1;
+        else if (cli_strcasecmp(arg, "lower") == 0)
+            r->crop = 2;
+        else
+            return cli_error(CLI_EXIT_USAGE, "%s: '%s' is not full or lower",
+                             opt, arg);
+    } else if (strcmp(name, "profile") == 0) {
+        r->profile = 1;
+    } else if (strcmp(name, "points") == 0) {
+        r->points = 1;
+    } else {
+        return cli_error(CLI_EXIT_FAIL, "internal error: %s", opt);
+    }
+    return CLI_EXIT_OK;
+}
+
+/* ---- animations ---- */
+
+static void anim_free(render_anim *a)
+{
+    free(a->fap);
+    free(a->phoneme);
+    free(a->ph);
+    memset(a, 0, sizeof *a);
+}
+
+static int32_t *anim_add_frame(render_anim *a, int64_t phoneme)
+{
+    if (a->n == a->cap) {
+        a->cap = a->cap ? a->cap * 2 : 256;
+        a->fap = cli_xrealloc(a->fap, a->cap * sizeof *a->fap);
+        a->phoneme = cli_xrealloc(a->phoneme, a->cap * sizeof *a->phoneme);
+    }
+    memset(a->fap[a->n], 0, sizeof a->fap[a->n]);
+    a->phoneme[a->n] = phoneme;
+    return a->fap[a->n++];
+}
+
+static void anim_add_phone(render_anim *a, const char *symbol, double start,
+                           double duration)
+{
+    if (a->nph == a->phcap) {
+        a->phcap = a->phcap ? a->phcap * 2 : 64;
+        a->ph = cli_xrealloc(a->ph, a->phcap * sizeof *a->ph);
+    }
+    render_phone *p = &a->ph[a->nph++];
+    snprintf(p->symbol, sizeof p->symbol, "%s", symbol);
+    p->start = start;
+    p->duration = duration;
+}
+
+const char *render_phoneme_at(const render_anim *a, size_t i)
+{
+    if (i >= a->n || a->phoneme[i] < 0 || (size_t)a->phoneme[i] >= a->nph)
+        return "";
+    return a->ph[a->phoneme[i]].symbol;
+}
+
+size_t render_frame_at(const render_anim *a, double t)
+{
+    if (a->n == 0 || !(t > 0))
+        return 0;
+    double f = floor(t * a->fps + 1e-6);
+    return f >= (double)(a->n - 1) ? a->n - 1 : (size_t)f;
+}
+
+void render_xml_text(cli_buf *b, const char *s)
+{
+    for (; *s; s++) {
+        switch (*s) {
+        case '&': cli_buf_puts(b, "&amp;"); break;
+        case '<': cli_buf_puts(b, "&lt;"); break;
+        case '>': cli_buf_puts(b, "&gt;"); break;
+        case '"': cli_buf_puts(b, "&quot;"); break;
+        case '\'': cli_buf_puts(b, "&#39;"); break;
+        default:
+            if ((unsigned char)*s >= 0x20 || *s == '\t')
+                cli_buf_add(b, s, 1);
+        }
+    }
+}
+
+/* ---- the .fap reader ---- */
+
+/* Splits the next line off text: *line is NUL-terminated (the text is
+ * modified), CR stripped. Returns 0 at the end. */
+static int next_line(char **text, char **line)
+{
+    if (!*text || !**text)
+        return 0;
+    char *p = *text, *nl = strchr(p, '\n');
+    if (nl) {
+        *nl = '\0';
+        *text = nl + 1;
+    } else {
+        *text = p + strlen(p);
+    }
+    size_t n = strlen(p);
+    if (n && p[n - 1] == '\r')
+        p[n - 1] = '\0';
+    *line = p;
+    return 1;
+}
+
+static int split(char *line, char **tok, int cap)
+{
+    int n = 0;
+    for (char *t = strtok(line, " \t"); t; t = strtok(NULL, " \t")) {
+        if (n == cap)
+            return cap + 1;
+        tok[n++] = t;
+    }
+    return n;
+}
+
+static int fap_value(const char *src, int line, const char *s, int32_t *out)
+{
+    double v;
+    if (cli_parse_number(s, &v) != 0 || fabs(v) > 2147483647.0)
+        return cli_error(CLI_EXIT_USAGE, "%s:%d: '%s' is not a FAP value", src,
+                         line, s);
+    *out = (int32_t)lround(v);
+    return CLI_EXIT_OK;
+}
+
+/* ASCII .fap 2.1: header, then a mask line and a value line per frame. A
+ * FAP a frame does not mask keeps its last value (0 at first); FAPs 1 and
+ * 2 take 4 and 6 values and are not drawn. */
+static int load_fap(render_anim *a, char *text)
+{
+    const char *src = a->source;
+    char *line, *tok[80];
+    int lineno = 0, have_header = 0, nframes = 0;
+    int32_t held[EMOLIP_NFAPS] = {0};
+    long long first = -1, last = -1;
+    uint8_t mask[EMOLIP_NFAPS];
+    int mask_line = 0;
+    while (next_line(&text, &line)) {
+        lineno++;
+        if (line[0] == '#')
+            continue;
+        char *save = line;
+        int n = split(save, tok, 78);
+        if (n == 0)
+            continue;
+        if (!have_header) {
+            double fps, nf;
+            if (n != 4 || strcmp(tok[0], "2.1") != 0)
+                return cli_error(CLI_EXIT_USAGE, "%s:%d: not a .fap file: the "
+                                 "first line must be '2.1 NAME FPS NFRAMES'",
+                                 src, lineno);
+            if (cli_parse_number(tok[2], &fps) != 0 || fps < 1 || fps > 1000 ||
+                fps != floor(fps))
+                return cli_error(CLI_EXIT_USAGE, "%s:%d: '%s' is not a whole "
+                                 "frame rate from 1 to 1000", src, lineno,
+                                 tok[2]);
+            if (cli_parse_number(tok[3], &nf) != 0 || nf < 0 ||
+                nf != floor(nf) || nf > MAX_FRAMES)
+                return cli_error(CLI_EXIT_USAGE, "%s:%d: '%s' is not a frame "
+                                 "count", src, lineno, tok[3]);
+            a->fps = (int)fps;
+            nframes = (int)nf;
+            have_header = 1;
+            continue;
+        }
+        if (!mask_line) {
+            if (n != EMOLIP_NFAPS)
+                return cli_error(CLI_EXIT_USAGE, "%s:%d: a mask line needs %d "
+                                 "flags (0 or 1), not %s%d", src, lineno,
+                                 EMOLIP_NFAPS, n > 78 ? "more than " : "",
+                                 n > 78 ? 78 : n);
+            for (int i = 0; i < n; i++) {
+                if (strcmp(tok[i], "0") != 0 && strcmp(tok[i], "1") != 0)
+                    return cli_error(CLI_EXIT_USAGE, "%s:%d: mask flag %d is "
+                                     "'%s', not 0 or 1", src, lineno, i + 1,
+                                     tok[i]);
+                mask[i] = tok[i][0] == '1';
+            }
+            mask_line = lineno;
+            continue;
+        }
+        /* the value line: frame number, then the masked values */
+        long long frame;
+        if (cli_parse_integer(tok[0], &frame) != 0 || frame < 0 ||
+            frame <= last)
+            return cli_error(CLI_EXIT_USAGE, "%s:%d: '%s' is not a frame "
+                             "number after %lld", src, lineno, tok[0], last);
+        /* the line may be longer than tok holds: count properly */
+        int want = 1;
+        for (int i = 0; i < EMOLIP_NFAPS; i++)
+            want += mask[i] ? (i == 0 ? 4 : i == 1 ? 6 : 1) : 0;
+        if (n != want)
+            return cli_error(CLI_EXIT_USAGE, "%s:%d: %s%d values after the "
+                             "frame number; the mask on line %d needs %d",
+                             src, lineno, n > 78 ? "more than " : "",
+                             (n > 78 ? 78 : n) - 1, mask_line, want - 1);
+        int k = 1;
+        for (int i = 0; i < EMOLIP_NFAPS; i++) {
+            if (!mask[i])
+                continue;
+            if (i < 2) { /* viseme and expression: not drawn */
+                k += i == 0 ? 4 : 6;
+                continue;
+            }
+            int rc = fap_value(src, lineno, tok[k++], &held[i]);
+            if (rc != CLI_EXIT_OK)
+                return rc;
+        }
+        if (first < 0)
+            first = frame;
+        if (frame - first >= MAX_FRAMES)
+            return cli_error(CLI_EXIT_USAGE, "%s:%d: more than %d frames", src,
+                             lineno, MAX_FRAMES);
+        /* a gap holds the frame before it */
+        while (last >= 0 && (long long)a->n < frame - first)
+            memcpy(anim_add_frame(a, -1), a->fap[a->n - 1],
+                   sizeof held);
+        memcpy(anim_add_frame(a, -1), held, sizeof held);
+        last = frame;
+        mask_line = 0;
+    }
+    if (!have_header)
+        return cli_error(CLI_EXIT_USAGE, "%s: empty: no .fap header", src);
+    if (mask_line)
+        return cli_error(CLI_EXIT_USAGE, "%s:%d: a mask line without its "
+                         "value line", src, mask_line);
+    if ((size_t)nframes != a->n)
+        cli_warning("%s: the header says %d frames, the file has %zu", src,
+                    nframes, a->n);
+    return CLI_EXIT_OK;
+}
+
+/* ---- a small JSON reader, for the program's own JSON output ---- */
+
+enum { J_NULL, J_BOOL, J_NUM, J_STR, J_ARR, J_OBJ };
+
+typedef struct jv {
+    int type;
+    double num;
+    char *str;
+    size_t n, cap;
+    struct jv *kid;
+    char **key;
+} jv;
+
+typedef struct jparser {
+    const char *start, *p, *end;
+    char err[160];
+    int depth;
+} jparser;
+
+static void jv_free(jv *v)
+{
+    for (size_t i = 0; i < v->n; i++) {
+        jv_free(&v->kid[i]);
+        if (v->key)
+            free(v->key[i]);
+    }
+    free(v->kid);
+    free(v->key);
+    free(v->str);
+    memset(v, 0, sizeof *v);
+}
+
+static int jfail(jparser *j, const char *msg)
+{
+    if (!j->err[0])
+        snprintf(j->err, sizeof j->err, "%s", msg);
+    return -1;
+}
+
+static void jws(jparser *j)
+{
+    while (j->p < j->end && strchr(" \t\r\n", *j->p) && *j->p)
+        j->p++;
+}
+
+static int hex4(const char *p, unsigned *out)
+{
+    unsigned v = 0;
+    for (int i = 0; i < 4; i++) {
+        char c = p[i];
+        v <<= 4;
+        if (c >= '0' && c <= '9')
+            v |= (unsigned)(c - '0');
+        else if (c >= 'a' && c <= 'f')
+            v |= (unsigned)(c - 'a' + 10);
+        else if (c >= 'A' && c <= 'F')
+            v |= (unsigned)(c - 'A' + 10);
+        else
+            return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+static void put_utf8(cli_buf *b, unsigned c)
+{
+    unsigned char u[4];
+    size_t n;
+    if (c < 0x80) {
+        u[0] = (unsigned char)c;
+        n = 1;
+    } else if (c < 0x800) {
+        u[0] = (unsigned char)(0xc0 | c >> 6);
+        u[1] = (unsigned char)(0x80 | (c & 0x3f));
+        n = 2;
+    } else if (c < 0x10000) {
+        u[0] = (unsigned char)(0xe0 | c >> 12);
+        u[1] = (unsigned char)(0x80 | ((c >> 6) & 0x3f));
+        u[2] = (unsigned char)(0x80 | (c & 0x3f));
+        n = 3;
+    } else {
+        u[0] = (unsigned char)(0xf0 | c >> 18);
+        u[1] = (unsigned char)(0x80 | ((c >> 12) & 0x3f));
+        u[2] = (unsigned char)(0x80 | ((c >> 6) & 0x3f));
+        u[3] = (unsigned char)(0x80 | (c & 0x3f));
+        n = 4;
+    }
+    cli_buf_add(b, u, n);
+}
+
+static int jstring(jparser *j, char **out)
+{
+    cli_buf b = {0};
+    j->p++; /* the quote */
+    for (;;) {
+        if (j->p >= j->end) {
+            cli_buf_free(&b);
+            return jfail(j, "unterminated string");
+        }
+        unsigned char c = (unsigned char)*j->p++;
+        if (c == '"')
+            break;
+        if (c < 0x20) {
+            cli_buf_free(&b);
+            return jfail(j, "control character in a string");
+        }
+        if (c != '\\') {
+            cli_buf_add(&b, &c, 1);
+            continue;
+        }
+        if (j->p >= j->end) {
+            cli_buf_free(&b);
+            return jfail(j, "unterminated string");
+        }
+        char e = *j->p++;
+        const char *simple = strchr("\"\\/bfnrt", e);
+        if (simple && e) {
+            static const char map[] = "\"\\/\b\f\n\r\t";
+            cli_buf_add(&b, &map[simple - "\"\\/bfnrt"], 1);
+            continue;
+        }
+        unsigned u;
+        if (e != 'u' || j->end - j->p < 4 || hex4(j->p, &u) != 0) {
+            cli_buf_free(&b);
+            return jfail(j, "bad escape in a string");
+        }
+        j->p += 4;
+        if (u >= 0xd800 && u < 0xdc00 && j->end - j->p >= 6 && j->p[0] == '\\' &&
+            j->p[1] == 'u') {
+            unsigned lo;
+            if (hex4(j->p + 2, &lo) == 0 && lo >= 0xdc00 && lo < 0xe000) {
+                u = 0x10000 + ((u - 0xd800) << 10) + (lo - 0xdc00);
+                j->p += 6;
+            }
+        }
+        if (u == 0) {
+            cli_buf_free(&b);
+            return jfail(j, "NUL in a string");
+        }
+        put_utf8(&b, u);
+    }
+    cli_buf_add(&b, "", 0);
+    *out = b.data ? b.data : cli_xrealloc(NULL, 1);
+    if (!b.data)
+        **out = '\0';
+    return 0;
+}
+
+static int jnumber(jparser *j, double *out)
+{
+    const char *s = j->p;
+    if (j->p < j->end && *j->p == '-')
+        j->p++;
+    size_t digits = strspn(j->p, "0123456789");
+    if (digits == 0 || (j->p[0] == '0' && digits > 1))
+        return jfail(j, "bad number");
+    j->p += digits;
+    if (*j->p == '.') {
+        j->p++;
+        digits = strspn(j->p, "0123456789");
+        if (!digits)
+            return jfail(j, "bad number");
+        j->p += digits;
+    }
+    if (*j->p == 'e' || *j->p == 'E') {
+        j->p++;
+        if (*j->p == '+' || *j->p == '-')
+            j->p++;
+        digits = strspn(j->p, "0123456789");
+        if (!digits)
+            return jfail(j, "bad number");
+        j->p += digits;
+    }
+    char buf[64];
+    size_t n = (size_t)(j->p - s);
+    if (n >= sizeof buf)
+        return jfail(j, "number too long");
+    memcpy(buf, s, n);
+    buf[n] = '\0';
+    if (cli_parse_number(buf, out) != 0)
+        return jfail(j, "number out of range");
+    return 0;
+}
+
+static jv *jadd(jv *v)
+{
+    if (v->n == v->cap) {
+        v->cap = v->cap ? v->cap * 2 : 8;
+        v->kid = cli_xrealloc(v->kid, v->cap * sizeof *v->kid);
+        if (v->type == J_OBJ)
+            v->key = cli_xrealloc(v->key, v->cap * sizeof *v->key);
+    }
+    jv *k = &v->kid[v->n];
+    memset(k, 0, sizeof *k);
+    if (v->key)
+        v->key[v->n] = NULL;
+    v->n++;
+    return k;
+}
+
+static int jvalue(jparser *j, jv *v)
+{
+    jws(j);
+    if (j->p >= j->end)
+        return jfail(j, "unexpected end of the text");
+    char c = *j->p;
+    if (c == '{' || c == '[') {
+        if (++j->depth > 64)
+            return jfail(j, "nested too deeply");
+        v->type = c == '{' ? J_OBJ : J_ARR;
+        j->p++;
+        jws(j);
+        if (j->p < j->end && *j->p == (c == '{' ? '}' : ']')) {
+            j->p++;
+            j->depth--;
+            return 0;
+        }
+        for (;;) {
+            jws(j);
+            char *key = NULL;
+            if (v->type == J_OBJ) {
+                if (j->p >= j->end || *j->p != '"')
+                    return jfail(j, "expected a key");
+                if (jstring(j, &key) != 0)
+                    return -1;
+                jws(j);
+                if (j->p >= j->end || *j->p != ':') {
+                    free(key);
+                    return jfail(j, "expected ':'");
+                }
+                j->p++;
+            }
+            jv *k = jadd(v);
+            if (v->key)
+                v->key[v->n - 1] = key;
+            if (jvalue(j, k) != 0)
+                return -1;
+            jws(j);
+            if (j->p >= j->end)
+                return jfail(j, "unexpected end of the text");
+            if (*j->p == ',') {
+                j->p++;
+                continue;
+            }
+            if (j->p < j->end && *j->p == (c == '{' ? '}' : ']')) {
+                j->p++;
+                j->depth--;
+                return 0;
+            }
+            return jfail(j, c == '{' ? "expected ',' or '}'"
+                                     : "expected ',' or ']'");
+        }
+    }
+    if (c == '"') {
+        v->type = J_STR;
+        return jstring(j, &v->str);
+    }
+    static const struct {
+        const char *word;
+        int type;
+        double num;
+    } words[] = {{"true", J_BOOL, 1}, {"false", J_BOOL, 0}, {"null", J_NULL, 0}};
+    for (size_t i = 0; i < 3; i++) {
+        size_t n = strlen(words[i].word);
+        if ((size_t)(j->end - j->p) >= n && memcmp(j->p, words[i].word, n) == 0) {
+            v->type = words[i].type;
+            v->num = words[i].num;
+            j->p += n;
+            return 0;
+        }
+    }
+    if (c == '-' || (c >= '0' && c <= '9')) {
+        v->type = J_NUM;
+        return jnumber(j, &v->num);
+    }
+    return jfail(j, "unexpected character");
+}
+
+static int json_parse(jv *root, const char *src, const char *text, size_t len)
+{
+    jparser j;
+    memset(&j, 0, sizeof j);
+    j.start = j.p = text;
+    j.end = text + len;
+    memset(root, 0, sizeof *root);
+    int rc = jvalue(&j, root);
+    if (rc == 0) {
+        jws(&j);
+        if (j.p < j.end)
+            rc = jfail(&j, "text after the JSON value");
+    }
+    if (rc != 0) {
+        int line = 1;
+        for (const char *q = text; q < j.p && q < j.end; q++)
+            line += *q == '\n';
+        jv_free(root);
+        return cli_error(CLI_EXIT_USAGE, "%s:%d: JSON: %s", src, line, j.err);
+    }
+    return CLI_EXIT_OK;
+}
+
+static const jv *jget(const jv *obj, const char *key)
+{
+    if (!obj || obj->type != J_OBJ)
+        return NULL;
+    for (size_t i = 0; i < obj->n; i++)
+        if (strcmp(obj->key[i], key) == 0)
+            return &obj->kid[i];
+    return NULL;
+}
+
+static int whole(const jv *v, double lo, double hi, long long *out)
+{
+    if (!v || v->type != J_NUM || v->num != floor(v->num) || v->num < lo ||
+        v->num > hi)
+        return -1;
+    *out = (long long)v->num;
+    return 0;
+}
+
+/* The program's JSON output (docs/CLI.md): fps, emotion, frames with
+ * their FAPs and phoneme, phonemes with symbol, start and duration. */
+static int load_json(render_anim *a, const char *text, size_t len)
+{
+    const char *src = a->source;
+    jv root;
+    int rc = json_parse(&root, src, text, len);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    long long fps = 0;
+    const jv *frames = jget(&root, "frames");
+    const jv *phonemes = jget(&root, "phonemes");
+    const jv *emotion = jget(&root, "emotion");
+    if (root.type != J_OBJ)
+        rc = cli_error(CLI_EXIT_USAGE, "%s: JSON: not an object", src);
+    else if (whole(jget(&root, "fps"), 1, 1000, &fps) != 0)
+        rc = cli_error(CLI_EXIT_USAGE, "%s: JSON: no \"fps\" from 1 to 1000 "
+                       "(is it emolip's JSON output?)", src);
+    else if (!frames || frames->type != J_ARR)
+        rc = cli_error(CLI_EXIT_USAGE, "%s: JSON: no \"frames\" list", src);
+    else if (frames->n > MAX_FRAMES)
+        rc = cli_error(CLI_EXIT_USAGE, "%s: JSON: more than %d frames", src,
+                       MAX_FRAMES);
+    if (rc == CLI_EXIT_OK) {
+        a->fps = (int)fps;
+        if (emotion && emotion->type == J_STR && *emotion->str)
+            snprintf(a->label, sizeof a->label, "%s", emotion->str);
+    }
+    for (size_t i = 0; rc == CLI_EXIT_OK && i < frames->n; i++) {
+        const jv *f = &frames->kid[i];
+        const jv *faps = jget(f, "fap");
+        long long ph = -1;
+        const jv *phv = jget(f, "phoneme");
+        if (phv && whole(phv, -1, 9e15, &ph) != 0)
+            rc = cli_error(CLI_EXIT_USAGE, "%s: JSON: frames[%zu].phoneme is "
+                           "not a phoneme number", src, i);
+        if (rc == CLI_EXIT_OK && (!faps || faps->type != J_OBJ))
+            rc = cli_error(CLI_EXIT_USAGE, "%s: JSON: frames[%zu] has no "
+                           "\"fap\" object", src, i);
+        if (rc != CLI_EXIT_OK)
+            break;
+        int32_t *row = anim_add_frame(a, ph);
+        for (size_t k = 0; k < faps->n; k++) {
+            long long num, val;
+            char *end;
+            errno = 0;
+            num = strtoll(faps->key[k], &end, 10);
+            if (*end || end == faps->key[k] || num < 1 || num > EMOLIP_NFAPS) {
+                rc = cli_error(CLI_EXIT_USAGE, "%s: JSON: frames[%zu].fap: "
+                               "'%s' is not a FAP number (1 to 68)", src, i,
+                               faps->key[k]);
+                break;
+            }
+            if (whole(&faps->kid[k], -2147483647.0, 2147483647.0, &val) != 0) {
+                rc = cli_error(CLI_EXIT_USAGE, "%s: JSON: frames[%zu].fap.%s is "
+                               "not a whole FAP value", src, i, faps->key[k]);
+                break;
+            }
+            if (num > 2)
+                row[num - 1] = (int32_t)val;
+        }
+    }
+    if (rc == CLI_EXIT_OK && phonemes && phonemes->type == J_ARR) {
+        for (size_t i = 0; i < phonemes->n; i++) {
+            const jv *p = &phonemes->kid[i];
+            const jv *sym = jget(p, "symbol"), *st = jget(p, "start"),
+                     *du = jget(p, "duration");
+            if (!sym || sym->type != J_STR || !st || st->type != J_NUM || !du ||
+                du->type != J_NUM) {
+                rc = cli_error(CLI_EXIT_USAGE, "%s: JSON: phonemes[%zu] needs "
+                               "\"symbol\", \"start\" and \"duration\"", src, i);
+                break;
+            }
+            anim_add_phone(a, sym->str, st->num, du->num);
+        }
+    }
+    jv_free(&root);
+    return rc;
+}
+
+/* ---- the engine ---- */
+
+static int collect(void *ctx, const emolip_frame *f, size_t n)
+{
+    render_anim *a = ctx;
+    for (size_t i = 0; i < n; i++) {
+        if (a->n >= MAX_FRAMES)
+            return cli_error(CLI_EXIT_USAGE, "%s: more than %d frames",
+                             a->source, MAX_FRAMES);
+        int32_t *row = anim_add_frame(a, f[i].phoneme);
+        for (int k = 2; k < EMOLIP_NFAPS; k++)
+            row[k] = f[i].mask[k] ? f[i].fap[k] : 0;
+    }
+    return CLI_EXIT_OK;
+}
+
+static int run_engine(render_anim *a, const cli_engine *e,
+                      const cli_settings *set, int fps, const cli_utt *u)
+{
+    cli_run run;
+    cli_sink sink = {collect, NULL, a};
+    a->fps = fps;
+    int rc = cli_run_start(&run, e, set, fps, sink);
+    if (rc == CLI_EXIT_OK)
+        rc = cli_run_push(&run, u);
+    if (rc == CLI_EXIT_OK)
+        rc = cli_run_finish(&run);
+    cli_run_free(&run);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    cli_describe_settings(set, a->label, sizeof a->label);
+    int64_t ticks = 0;
+    for (size_t i = 0; i < u->n; i++) {
+        const char *sym = u->phone[i].symbol;
+        anim_add_phone(a, *sym ? sym : (e->pause[0] ? e->pause : "#"),
+                       (double)ticks / CLI_TICKS_PER_SECOND,
+                       (double)u->phone[i].ticks / CLI_TICKS_PER_SECOND);
+        ticks += u->phone[i].ticks;
+    }
+    return CLI_EXIT_OK;
+}
+
+/* ---- inputs ---- */
+
+enum { IN_PHONEMES = 0, IN_FAP, IN_JSON };
+
+/* By the extension; else .fap by its header, JSON by its brace; else
+ * phonemes. */
+static int input_kind(const char *path, const char *text)
+{
+    if (cli_has_suffix(path, ".fap") || cli_has_suffix(path, ".FAP"))
+        return IN_FAP;
+    if (cli_has_suffix(path, ".json") || cli_has_suffix(path, ".JSON"))
+        return IN_JSON;
+    const char *p = text;
+    for (;;) {
+        p += strspn(p, " \t\r\n");
+        if (*p != '#')
+            break;
+        p += strcspn(p, "\n");
+    }
+    if (*p == '{')
+        return IN_JSON;
+    if (strncmp(p, "2.1", 3) == 0 && (p[3] == ' ' || p[3] == '\t')) {
+        int fields = 0;
+        const char *q = p;
+        while (*q && *q != '\n' && *q != '\r') {
+            q += strspn(q, " \t");
+            if (!*q || *q == '\n' || *q == '\r')
+                break;
+            fields++;
+            q += strcspn(q, " \t\r\n");
+        }
+        if (fields == 4)
+            return IN_FAP;
+    }
+    return IN_PHONEMES;
+}
+
+typedef struct inputs {
+    render_anim anim[2];
+    int n;
+    cli_engine e;
+    int engine_open;
+} inputs;
+
+static int load_inputs(inputs *in, const cli_opts *o)
+{
+    int compare = o->compare_emotion || o->compare_with;
+    int rc = CLI_EXIT_OK;
+    for (int i = 0; i < o->nargs && rc == CLI_EXIT_OK; i++) {
+        const char *path = o->args[i];
+        render_anim *a = &in->anim[in->n++];
+        snprintf(a->source, sizeof a->source, "%s", cli_display_name(path));
+        cli_buf text = {0};
+        rc = cli_read_all(path, &text);
+        const char *t = text.data ? text.data : "";
+        int kind = rc == CLI_EXIT_OK ? input_kind(path, t) : IN_PHONEMES;
+        if (rc == CLI_EXIT_OK && compare && kind != IN_PHONEMES)
+            rc = cli_error(CLI_EXIT_USAGE, "render: --compare and "
+                           "--compare-with run the engine again, so they need "
+                           "phonemes, not %s; give the second animation as a "
+                           "second FILE", kind == IN_FAP ? "a .fap file" : "JSON");
+        if (rc == CLI_EXIT_OK && kind == IN_FAP) {
+            rc = load_fap(a, text.data ? text.data : (char *)"");
+        } else if (rc == CLI_EXIT_OK && kind == IN_JSON) {
+            rc = load_json(a, t, text.len);
+        } else if (rc == CLI_EXIT_OK) {
+            cli_utt u = {0};
+            int format = o->in_format;
+            if (format == CLI_IN_AUTO && strcmp(path, "-") != 0)
+                format = cli_in_format_from_path(path);
+            rc = cli_parse_phonemes(&u, a->source, t, text.len, format, o->tier);
+            if (rc == CLI_EXIT_OK && !in->engine_open) {
+                rc = cli_engine_open(&in->e, o);
+                in->engine_open = rc == CLI_EXIT_OK;
+            }
+            if (rc == CLI_EXIT_OK)
+                rc = run_engine(a, &in->e, &o->set, o->fps, &u);
+            if (rc == CLI_EXIT_OK && compare) {
+                cli_settings second = o->set;
+                if (o->compare_emotion)
+                    snprintf(second.emotion, sizeof second.emotion, "%s",
+                             o->compare_emotion);
+                else
+                    rc = cli_parse_settings(&second, o->compare_with);
+                render_anim *b = &in->anim[in->n++];
+                memcpy(b->source, a->source, sizeof b->source);
+                if (rc == CLI_EXIT_OK)
+                    rc = run_engine(b, &in->e, &second, o->fps, &u);
+            }
+            cli_utt_free(&u);
+        }
+        cli_buf_free(&text);
+        if (rc == CLI_EXIT_OK && !a->label[0])
+            snprintf(a->label, sizeof a->label, "%s", cli_basename(a->source));
+        if (rc == CLI_EXIT_OK && a->n == 0)
+            rc = cli_error(CLI_EXIT_USAGE, "%s: no frames to draw", a->source);
+    }
+    return rc;
+}
+
+static void inputs_free(inputs *in)
+{
+    for (int i = 0; i < 2; i++)
+        anim_free(&in->anim[i]);
+    if (in->engine_open)
+        cli_engine_close(&in->e);
+}
+
+/* ---- choosing frames ---- */
+
+/* The frames of "N,N,A-B" or, with times, of "T,T" seconds, checked
+ * against the animation. */
+static int parse_chosen(const render_anim *a, const char *list, int times,
+                        size_t **out, size_t *count)
+{
+    const char *opt = times ? "--time" : "--frame";
+    size_t n = 0, cap = 0;
+    size_t *v = NULL;
+    char *copy = cli_xrealloc(NULL, strlen(list) + 1);
+    strcpy(copy, list);
+    int rc = CLI_EXIT_OK;
+    double duration = (double)a->n / a->fps;
+    for (char *tok = strtok(copy, ", "); tok && rc == CLI_EXIT_OK;
+         tok = strtok(NULL, ", ")) {
+        long long lo, hi;
+        if (times) {
+            double t;
+            if (cli_parse_number(tok, &t) != 0 || t < 0 || t > duration + 1e-9) {
+                rc = cli_error(CLI_EXIT_USAGE, "%s: '%s' is not a time from 0 "
+                               "to %.3f s (the animation's length)", opt, tok,
+                               duration);
+                break;
+            }
+            lo = hi = (long long)render_frame_at(a, t);
+        } else {
+            char *dash = strchr(tok + 1, '-');
+            if (dash)
+                *dash = '\0';
+            if (cli_parse_integer(tok, &lo) != 0 ||
+                (dash ? cli_parse_integer(dash + 1, &hi) != 0 : (hi = lo, 0)) ||
+                lo < 0 || hi < lo || hi >= (long long)a->n) {
+                if (dash)
+                    *dash = '-';
+                rc = cli_error(CLI_EXIT_USAGE, "%s: '%s' is not a frame or "
+                               "range A-B from 0 to %zu", opt, tok, a->n - 1);
+                break;
+            }
+        }
+        for (long long f = lo; f <= hi; f++) {
+            if (n == MAX_CHOSEN) {
+                rc = cli_error(CLI_EXIT_USAGE, "%s: more than %d frames", opt,
+                               MAX_CHOSEN);
+                break;
+            }
+            if (n == cap) {
+                cap = cap ? cap * 2 : 16;
+                v = cli_xrealloc(v, cap * sizeof *v);
+            }
+            v[n++] = (size_t)f;
+        }
+    }
+    free(copy);
+    if (rc == CLI_EXIT_OK && n == 0)
+        rc = cli_error(CLI_EXIT_USAGE, "%s: no frames given", opt);
+    if (rc != CLI_EXIT_OK) {
+        free(v);
+        v = NULL;
+        n = 0;
+    }
+    *out = v;
+    *count = n;
+    return rc;
+}
+
+/* ---- SVG ---- */
+
+static const char *num(char *buf, double x) { return cli_fixed(buf, x, 2); }
+
+static const char page_css[] =
+    ".title{font-size:16px;font-weight:bold;fill:#222}\n"
+    ".legend{font-size:12px;fill:#555}\n"
+    ".label{font-size:13px;fill:#333}\n"
+    ".phoneme{font-size:18px;font-weight:bold;fill:#222;"
+    "font-family:Menlo,Consolas,monospace}\n"
+    ".info{font-size:11px;fill:#777}\n"
+    ".cell{fill:#fcfbf9;stroke:#e1ddd6;stroke-width:1}\n"
+    ".sheet-phoneme{font-size:14px;font-weight:bold;fill:#222;"
+    "font-family:Menlo,Consolas,monospace}\n"
+    ".sheet-info{font-size:10px;fill:#888}\n";
+
+static void svg_open(cli_buf *b, double w, double h)
+{
+    char a[CLI_NUMBER_MAX], c[CLI_NUMBER_MAX];
+    cli_buf_printf(b,
+                   "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+                   "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%s\" "
+                   "height=\"%s\" viewBox=\"0 0 %s %s\" "
+                   "font-family=\"Helvetica, Arial, sans-serif\">\n",
+                   num(a, w), num(c, h), a, c);
+    cli_buf_printf(b, "<style>\n%s%s</style>\n", face_css(), page_css);
+    cli_buf_puts(b, "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n");
+}
+
+static void svg_text(cli_buf *b, double x, double y, const char *cls,
+                     const char *anchor, const char *text)
+{
+    char a[CLI_NUMBER_MAX], c[CLI_NUMBER_MAX];
+    cli_buf_printf(b, "<text class=\"%s\" x=\"%s\" y=\"%s\" text-anchor=\"%s\">",
+                   cls, num(a, x), num(c, y), anchor);
+    render_xml_text(b, text);
+    cli_buf_puts(b, "</text>\n");
+}
+
+/* One face of animation a at frame f, its views at (x, y) with scale
+ * px/mm: the front, and the side view when profile. Returns the width. */
+static double draw_face(cli_buf *b, const render_anim *a, int index, size_t f,
+                        double x, double y, double scale, int crop,
+                        int profile, int points, const char *prefix)
+{
+    face_pose pose;
+    face_pose_from_faps(&pose, a->fap[f]);
+    char s[8][CLI_NUMBER_MAX];
+    double used = 0;
+    for (int view = FACE_FRONT; view <= (profile ? FACE_SIDE : FACE_FRONT);
+         view++) {
+        face_box box = face_crop(view, crop);
+        double w = box.w * scale, h = box.h * scale;
+        if (view == FACE_SIDE)
+            used += 6;
+        cli_buf_printf(b, "<svg class=\"face-view %s\" data-view=\"%d\" x=\"%s\" "
+                       "y=\"%s\" width=\"%s\" height=\"%s\" "
+                       "viewBox=\"%s %s %s %s\">\n",
+                       view == FACE_SIDE ? "side" : "front", index,
+                       num(s[0], x + used), num(s[1], y), num(s[2], w),
+                       num(s[3], h), num(s[4], box.x), num(s[5], box.y),
+                       num(s[6], box.w), num(s[7], box.h));
+        cli_buf_printf(b, "<g class=\"face\" data-frame=\"%zu\" data-time=\"%s\" "
+                       "data-phoneme=\"", f,
+                       cli_fixed(s[0], (double)f / a->fps, 4));
+        render_xml_text(b, render_phoneme_at(a, f));
+        cli_buf_printf(b, "\" data-opening=\"%s\" data-width=\"%s\">\n",
+                       num(s[1], face_opening(&pose)),
+                       num(s[2], face_mouth_width(&pose)));
+        char pre[96];
+        snprintf(pre, sizeof pre, "%s%s-", prefix, view == FACE_SIDE ? "s" : "f");
+        face_draw(b, &pose, view, pre, points, points);
+        cli_buf_puts(b, "</g>\n</svg>\n");
+        used += w;
+    }
+    return used;
+}
+
+static double face_width_px(double scale, int crop, int profile)
+{
+    double w = face_crop(FACE_FRONT, crop).w * scale;
+    if (profile)
+        w += 6 + face_crop(FACE_SIDE, crop).w * scale;
+    return w;
+}
+
+static void frame_info(char *buf, size_t cap, const render_anim *a, size_t f)
+{
+    face_pose pose;
+    face_pose_from_faps(&pose, a->fap[f]);
+    char t[CLI_NUMBER_MAX], o[CLI_NUMBER_MAX];
+    snprintf(buf, cap, "frame %zu \xc2\xb7 %s s \xc2\xb7 opening %s mm", f,
+             cli_fixed(t, (double)f / a->fps, 2),
+             cli_fixed(o, face_opening(&pose), 1));
+}
+
+/* One frame (of the first animation; the second at the same time). */
+static void frame_svg(cli_buf *b, const inputs *in, size_t f, const char *title,
+                      int crop, int profile, int points)
+{
+    const double scale = crop == FACE_CROP_LOWER ? 3.0 : 2.0, margin = 16,
+                 gap = 28, top = 44, bottom = 78;
+    double fw = face_width_px(scale, crop, profile);
+    double fh = face_crop(FACE_FRONT, crop).h * scale;
+    double w = 2 * margin + in->n * fw + (in->n - 1) * gap;
+    if (w < 360)
+        w = 360;
+    double h = top + fh + bottom;
+    svg_open(b, w, h);
+    svg_text(b, w / 2, 26, "title", "middle", title);
+    double x = (w - (in->n * fw + (in->n - 1) * gap)) / 2;
+    double t = (double)f / in->anim[0].fps;
+    for (int i = 0; i < in->n; i++) {
+        const render_anim *a = &in->anim[i];
+        size_t fi = i == 0 ? f : render_frame_at(a, t);
+        char prefix[64], info[160];
+        snprintf(prefix, sizeof prefix, "v%d", i);
+        draw_face(b, a, i, fi, x, top, scale, crop, profile, points, prefix);
+        const char *ph = render_phoneme_at(a, fi);
+        svg_text(b, x + fw / 2, top + fh + 20, "label", "middle", a->label);
+        svg_text(b, x + fw / 2, top + fh + 44, "phoneme", "middle",
+                 *ph ? ph : "-");
+        frame_info(info, sizeof info, a, fi);
+        svg_text(b, x + fw / 2, top + fh + 64, "info", "middle", info);
+        x += fw + gap;
+    }
+    cli_buf_puts(b, "</svg>\n");
+}
+
+/* The frames of a contact sheet: every Nth, or N spread evenly over the
+ * whole (first and last included). */
+static size_t *sheet_frames(size_t nframes, long every, long count, size_t *n)
+{
+    size_t k = 0, cap;
+    size_t *v;
+    if (!every && !count) {
+        if (nframes <= DEFAULT_CELLS)
+            every = 1;
+        else
+            count = DEFAULT_CELLS;
+    }
+    if (every) {
+        cap = (nframes + (size_t)every - 1) / (size_t)every;
+        v = cli_xrealloc(NULL, cap * sizeof *v);
+        for (size_t f = 0; f < nframes; f += (size_t)every)
+            v[k++] = f;
+    } else {
+        cap = (size_t)count < nframes ? (size_t)count : nframes;
+        v = cli_xrealloc(NULL, cap * sizeof *v);
+        for (size_t i = 0; i < cap; i++)
+            v[k++] = cap == 1 ? 0
+                              : (size_t)floor((double)i * (double)(nframes - 1) /
+                                                  (double)(cap - 1) +
+                                              0.5);
+    }
+    *n = k;
+    return v;
+}
+
+static void sheet_svg(cli_buf *b, const inputs *in, const size_t *frames,
+                      size_t ncells, const char *title, int crop, int profile,
+                      int points)
+{
+    const double scale = crop == FACE_CROP_FULL ? 0.8 : 1.5, margin = 16,
+                 gap = 10, top = in->n > 1 ? 70 : 56, label = 44, pad = 6,
+                 inner = 8;
+    double fw = face_width_px(scale, crop, profile);
+    double fh = face_crop(FACE_FRONT, crop).h * scale;
+    double cw = 2 * pad + in->n * fw + (in->n - 1) * inner;
+    double ch = pad + fh + label;
+    int cols = (int)((1200 - 2 * margin + gap) / (cw + gap));
+    if (cols < 1)
+        cols = 1;
+    if ((size_t)cols > ncells)
+        cols = (int)ncells;
+    int rows = (int)((ncells + (size_t)cols - 1) / (size_t)cols);
+    double w = 2 * margin + cols * cw + (cols - 1) * gap;
+    if (w < 420)
+        w = 420;
+    double h = top + rows * ch + (rows - 1) * gap + margin;
+    svg_open(b, w, h);
+    svg_text(b, margin, 26, "title", "start", title);
+    char legend[600];
+    const render_anim *a0 = &in->anim[0];
+    if (in->n > 1)
+        snprintf(legend, sizeof legend, "left: %s   \xc2\xb7   right: %s",
+                 a0->label, in->anim[1].label);
+    else
+        snprintf(legend, sizeof legend, "%s", a0->label);
+    svg_text(b, margin, 44, "legend", "start", legend);
+    if (in->n > 1)
+        svg_text(b, margin, 58, "legend", "start",
+                 "phoneme under each face, then frame, time and mouth opening");
+    char s[4][CLI_NUMBER_MAX];
+    for (size_t c = 0; c < ncells; c++) {
+        double x = margin + (double)(c % (size_t)cols) * (cw + gap);
+        double y = top + (double)(c / (size_t)cols) * (ch + gap);
+        size_t f = frames[c];
+        double t = (double)f / a0->fps;
+        cli_buf_printf(b, "<g class=\"sheet-cell\" data-frame=\"%zu\">\n", f);
+        cli_buf_printf(b, "<rect class=\"cell\" x=\"%s\" y=\"%s\" width=\"%s\" "
+                       "height=\"%s\" rx=\"4\"/>\n", num(s[0], x), num(s[1], y),
+                       num(s[2], cw), num(s[3], ch));
+        double fx = x + pad;
+        for (int i = 0; i < in->n; i++) {
+            const render_anim *a = &in->anim[i];
+            size_t fi = i == 0 ? f : render_frame_at(a, t);
+            char prefix[64];
+            snprintf(prefix, sizeof prefix, "c%zuv%d", c, i);
+            draw_face(b, a, i, fi, fx, y + pad, scale, crop, profile, points,
+                      prefix);
+            const char *ph = render_phoneme_at(a, fi);
+            svg_text(b, fx + fw / 2, y + pad + fh + 18, "sheet-phoneme",
+                     "middle", *ph ? ph : "-");
+            fx += fw + inner;
+        }
+        face_pose pose;
+        face_pose_from_faps(&pose, a0->fap[f]);
+        char info[200], o2[CLI_NUMBER_MAX] = "";
+        if (in->n > 1) {
+            face_pose p2;
+            face_pose_from_faps(&p2, in->anim[1].fap[render_frame_at(&in->anim[1], t)]);
+            snprintf(o2, sizeof o2, " | %s", cli_fixed(s[3], face_opening(&p2), 1));
+        }
+        snprintf(info, sizeof info, "#%zu \xc2\xb7 %s s \xc2\xb7 %s%s mm", f,
+                 cli_fixed(s[0], t, 2), cli_fixed(s[1], face_opening(&pose), 1),
+                 o2);
+        svg_text(b, x + cw / 2, y + pad + fh + 34, "sheet-info", "middle", info);
+        cli_buf_puts(b, "</g>\n");
+    }
+    cli_buf_puts(b, "</svg>\n");
+}
+
+/* ---- files ---- */
+
+static int write_file(const char *path, const cli_buf *data)
+{
+    int to_stdout = !path || strcmp(path, "-") == 0;
+    FILE *f = to_stdout ? stdout : fopen(path, "wb");
+    if (!f)
+        return cli_error(CLI_EXIT_FAIL, "%s: %s", path, strerror(errno));
+    int ok = fwrite(data->data ? data->data : "", 1, data->len, f) == data->len;
+    ok = (to_stdout ? fflush(f) : fclose(f)) == 0 && ok;
+    if (!ok) {
+        int rc = cli_error(CLI_EXIT_FAIL, "%s: write error: %s",
+                           to_stdout ? "<stdout>" : path, strerror(errno));
+        if (!to_stdout)
+            remove(path);
+        return rc;
+    }
+    return CLI_EXIT_OK;
+}
+
+/* The file of frame f among several: the first "%d" (or "%0Nd") of the
+ * pattern replaced by the frame number, else "-F" before the extension. */
+static void frame_path(char *out, size_t cap, const char *pattern, size_t f,
+                       int many)
+{
+    const char *pct = strchr(pattern, '%');
+    if (pct && (pct[1] == 'd' || (pct[1] == '0' && pct[2] >= '1' &&
+                                  pct[2] <= '9' && pct[3] == 'd'))) {
+        int width = pct[1] == 'd' ? 0 : pct[2] - '0';
+        snprintf(out, cap, "%.*s%0*zu%s", (int)(pct - pattern), pattern, width,
+                 f, pct + (pct[1] == 'd' ? 2 : 4));
+        return;
+    }
+    if (!many) {
+        snprintf(out, cap, "%s", pattern);
+        return;
+    }
+    const char *base = cli_basename(pattern);
+    const char *dot = strrchr(base, '.');
+    size_t stem = dot && dot != base ? (size_t)(dot - pattern) : strlen(pattern);
+    snprintf(out, cap, "%.*s-%zu%s", (int)stem, pattern, f, pattern + stem);
+}
+
+static int read_wav(const char *path, cli_buf *wav, const render_anim *a)
+{
+    int rc = cli_read_all(path, wav);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    const unsigned char *p = (const unsigned char *)wav->data;
+    if (wav->len < 12 || memcmp(p, "RIFF", 4) != 0 || memcmp(p + 8, "WAVE", 4) != 0)
+        return cli_error(CLI_EXIT_USAGE, "%s: not a WAV file (no RIFF/WAVE "
+                         "header)", cli_display_name(path));
+    /* its length, to warn when it does not fit the animation */
+    double byte_rate = 0, data = -1;
+    for (size_t off = 12; off + 8 <= wav->len;) {
+        uint32_t size = (uint32_t)p[off + 4] | (uint32_t)p[off + 5] << 8 |
+                        (uint32_t)p[off + 6] << 16 | (uint32_t)p[off + 7] << 24;
+        if (memcmp(p + off, "fmt ", 4) == 0 && size >= 16 && off + 20 <= wav->len)
+            byte_rate = (double)((uint32_t)p[off + 16] | (uint32_t)p[off + 17] << 8 |
+                                 (uint32_t)p[off + 18] << 16 |
+                                 (uint32_t)p[off + 19] << 24);
+        if (memcmp(p + off, "data", 4) == 0) {
+            data = (double)size;
+            break;
+        }
+        off += 8 + (size_t)size + (size & 1);
+    }
+    double anim_s = (double)a->n / a->fps;
+    if (byte_rate > 0 && data >= 0 && fabs(data / byte_rate - anim_s) > 0.5)
+        cli_warning("%s: the audio lasts %.2f s, the animation %.2f s",
+                    cli_display_name(path), data / byte_rate, anim_s);
+    return CLI_EXIT_OK;
+}
+
+static void make_title(char *buf, size_t cap, const cli_opts *o)
+{
+    if (o->title) {
+        snprintf(buf, cap, "%s", o->title);
+        return;
+    }
+    cli_buf b = {0};
+    for (int i = 0; i < o->nargs; i++)
+        cli_buf_printf(&b, "%s%s", i ? " and " : "",
+                       cli_basename(cli_display_name(o->args[i])));
+    snprintf(buf, cap, "%s", b.data ? b.data : "emolip");
+    cli_buf_free(&b);
+}
+
+/* ---- the command ---- */
+
+int cli_cmd_render(const cli_opts *o)
+{
+    const cli_render_opts *r = &o->render;
+    int compare = o->compare_emotion || o->compare_with;
+    if (o->nargs == 0)
+        return cli_error(CLI_EXIT_USAGE, "render: no input file (.fap, JSON or "
+                         "phonemes; '-' for standard input); try 'emolip render "
+                         "--help'");
+    if (o->nargs > 2 || (compare && o->nargs > 1))
+        return cli_error(CLI_EXIT_USAGE, "render: give one input, or two to "
+                         "show side by side (or one with --compare)");
+    if (o->compare_emotion && o->compare_with)
+        return cli_error(CLI_EXIT_USAGE, "render: give --compare or "
+                         "--compare-with, not both");
+    if (r->frames && r->times)
+        return cli_error(CLI_EXIT_USAGE, "render: --frame or --time, not both");
+    if (r->every && r->count)
+        return cli_error(CLI_EXIT_USAGE, "render: --every or --count, not both");
+    if ((r->every || r->count) && (r->frames || r->times))
+        return cli_error(CLI_EXIT_USAGE, "render: --every and --count choose "
+                         "the sheet's frames; so do --frame and --time: give one");
+    if (o->wav && !r->html)
+        return cli_error(CLI_EXIT_USAGE, "render: --wav goes with --html (the "
+                         "player plays it)");
+    int want_svg = r->frames || r->times || r->sheet || !r->html;
+    if (r->html && o->output && want_svg == 0)
+        return cli_error(CLI_EXIT_USAGE, "render: -o is for SVG output; the "
+                         "page goes to --html FILE");
+    if (r->html && want_svg && (!o->output || strcmp(o->output, "-") == 0) &&
+        strcmp(r->html, "-") == 0)
+        return cli_error(CLI_EXIT_USAGE, "render: the page and the SVG cannot "
+                         "both go to standard output");
+
+    inputs in;
+    memset(&in, 0, sizeof in);
+    int rc = load_inputs(&in, o);
+    char title[512];
+    make_title(title, sizeof title, o);
+    cli_buf wav = {0};
+    if (rc == CLI_EXIT_OK && o->wav)
+        rc = read_wav(o->wav, &wav, &in.anim[0]);
+    if (rc == CLI_EXIT_OK && r->html) {
+        cli_buf page = {0};
+        render_page pg = {title, in.anim, in.n, o->wav ? &wav : NULL, r->points,
+                          1};
+        render_player(&page, &pg);
+        rc = write_file(r->html, &page);
+        cli_buf_free(&page);
+    }
+    size_t *chosen = NULL, nchosen = 0;
+    if (rc == CLI_EXIT_OK && (r->frames || r->times))
+        rc = parse_chosen(&in.anim[0], r->frames ? r->frames : r->times,
+                          r->times != NULL, &chosen, &nchosen);
+    if (rc == CLI_EXIT_OK && (r->frames || r->times) && !r->sheet) {
+        if (rc == CLI_EXIT_OK && nchosen > 1 &&
+            (!o->output || strcmp(o->output, "-") == 0))
+            rc = cli_error(CLI_EXIT_USAGE, "render: %zu frames need -o FILE "
+                           "(FILE-N.svg each, or a pattern with %%d)", nchosen);
+        int crop = r->crop == 2 ? FACE_CROP_LOWER : FACE_CROP_FULL;
+        for (size_t i = 0; i < nchosen && rc == CLI_EXIT_OK; i++) {
+            cli_buf svg = {0};
+            frame_svg(&svg, &in, chosen[i], title, crop, r->profile, r->points);
+            char path[1200];
+            if (o->output && strcmp(o->output, "-") != 0)
+                frame_path(path, sizeof path, o->output, chosen[i], nchosen > 1);
+            rc = write_file(o->output && strcmp(o->output, "-") != 0 ? path : NULL,
+                            &svg);
+            cli_buf_free(&svg);
+        }
+    } else if (rc == CLI_EXIT_OK && want_svg) {
+        size_t ncells;
+        size_t *cells = chosen ? chosen : sheet_frames(in.anim[0].n, r->every,
+                                                       r->count, &ncells);
+        if (chosen)
+            ncells = nchosen, chosen = NULL;
+        cli_buf svg = {0};
+        int crop = r->crop == 1 ? FACE_CROP_FULL : FACE_CROP_LOWER;
+        sheet_svg(&svg, &in, cells, ncells, title, crop, r->profile, r->points);
+        rc = write_file(o->output, &svg);
+        cli_buf_free(&svg);
+        free(cells);
+    }
+    free(chosen);
+    cli_buf_free(&wav);
+    inputs_free(&in);
+    return rc;
+}
