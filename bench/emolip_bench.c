@@ -682,23 +682,26 @@ static void cpu_model(char *buf, size_t cap)
     FILE *f = fopen("/proc/cpuinfo", "r");
     if (!f)
         return;
-    char line[512];
+    char line[512], model[256] = "", mhz[64] = "";
     while (fgets(line, sizeof line, f)) {
+        char *c = strchr(line, ':');
+        if (!c)
+            continue;
+        c++;
+        while (*c == ' ' || *c == '\t')
+            c++;
+        c[strcspn(c, "\n")] = '\0';
         /* "model name" on x86, "Model" or "Hardware" on some ARM kernels */
-        if (!strncmp(line, "model name", 10) || !strncmp(line, "Model", 5) ||
-            !strncmp(line, "Hardware", 8)) {
-            char *c = strchr(line, ':');
-            if (c) {
-                c++;
-                while (*c == ' ' || *c == '\t')
-                    c++;
-                c[strcspn(c, "\n")] = '\0';
-                snprintf(buf, cap, "%s", c);
-                break;
-            }
-        }
+        int is_model = !strncmp(line, "model name", 10) ||
+                       !strncmp(line, "Model", 5) || !strncmp(line, "Hardware", 8);
+        if (!model[0] && is_model)
+            snprintf(model, sizeof model, "%s", c);
+        else if (!mhz[0] && !strncmp(line, "cpu MHz", 7))
+            snprintf(mhz, sizeof mhz, "%.0f MHz", atof(c));
     }
     fclose(f);
+    if (model[0])
+        snprintf(buf, cap, "%s%s%s%s", model, mhz[0] ? " (" : "", mhz, mhz[0] ? ")" : "");
 }
 
 /* The command line, quoted where the shell would need it. */
@@ -714,6 +717,20 @@ static void command_line(int argc, char **argv, char *buf, size_t cap)
         if (o >= cap)
             o = cap - 1;
     }
+}
+
+/* The first three fields of /proc/loadavg ("1.00 0.80 0.50"), or "?": other
+ * processes on the machine take cores and caches from the benchmark. */
+static void load_average(char *buf, size_t cap)
+{
+    snprintf(buf, cap, "?");
+    FILE *f = fopen("/proc/loadavg", "r");
+    if (!f)
+        return;
+    double a, b, c;
+    if (fscanf(f, "%lf %lf %lf", &a, &b, &c) == 3)
+        snprintf(buf, cap, "%.2f %.2f %.2f", a, b, c);
+    fclose(f);
 }
 
 static void print_machine(int argc, char **argv, const options *o)
@@ -746,6 +763,9 @@ static void print_machine(int argc, char **argv, const options *o)
     printf("| library | emolip %s (header %s), linked statically |\n",
            emolip_version_string(), EMOLIP_VERSION_STRING);
     printf("| data | %s |\n", o->data_dir);
+    char load[64];
+    load_average(load, sizeof load);
+    printf("| load average at the start | %s (1, 5, 15 min) |\n", load);
 }
 
 static void print_corpus(void)
@@ -1343,6 +1363,9 @@ int main(int argc, char **argv)
     bench_memory(self, &o, &fig);
     bench_startup(db, lang, &o, &fig);
     print_goals(&fig, &o);
+    char load[64];
+    load_average(load, sizeof load);
+    printf("\nLoad average at the end: %s.\n", load);
     for (int l = 0; l < NLANGS; l++)
         emolip_lang_free(lang[l]);
     emolip_db_free(db);

@@ -292,13 +292,9 @@ static const point points[NPOINTS] = {
 #undef FACE_ROW_
 };
 
-typedef char face_pose_is_big_enough[sizeof(((face_pose *)0)->p) /
-                                             sizeof(((face_pose *)0)->p[0]) >=
-                                         NPOINTS
-                                     ? 1
-                                     : -1];
-
-int face_npoints(void) { return NPOINTS; }
+_Static_assert(sizeof(((face_pose *)0)->p) / sizeof(((face_pose *)0)->p[0]) >=
+                   NPOINTS,
+               "face_pose holds every point");
 
 /* ---- FAP units ---- */
 
@@ -770,9 +766,10 @@ void face_draw(cli_buf *b, const face_pose *p, int view, const char *prefix,
 
 face_box face_crop(int view, int crop)
 {
-    face_box full = {-84, -190, 168, 254}, lower = {-60, -44, 120, 100},
-             side_full = {-70, -190, 104, 254},
-             side_lower = {-50, -44, 84, 100};
+    /* the lower crops reach below the chin of a wide-open jaw */
+    face_box full = {-84, -190, 168, 258}, lower = {-60, -44, 120, 110},
+             side_full = {-70, -190, 104, 258},
+             side_lower = {-50, -44, 84, 110};
     if (view == FACE_SIDE)
         return crop == FACE_CROP_LOWER ? side_lower : side_full;
     return crop == FACE_CROP_LOWER ? lower : full;

@@ -27,8 +27,6 @@ enum { FACE_MNS = 0, FACE_MW, FACE_ENS, FACE_ES, FACE_IRISD, FACE_NUNITS };
  * right side (z, y). */
 enum { FACE_FRONT = 0, FACE_SIDE = 1 };
 
-int face_npoints(void);
-
 /* A pose: every point's position in mm. */
 typedef struct face_pose {
     double p[256][3];

@@ -535,7 +535,7 @@ static int jvalue(jparser *j, jv *v)
                 j->p++;
                 continue;
             }
-            if (j->p < j->end && *j->p == (c == '{' ? '}' : ']')) {
+            if (*j->p == (c == '{' ? '}' : ']')) {
                 j->p++;
                 j->depth--;
                 return 0;
@@ -654,11 +654,11 @@ static int load_json(render_anim *a, const char *text, size_t len)
             break;
         int32_t *row = anim_add_frame(a, ph);
         for (size_t k = 0; k < faps->n; k++) {
-            long long num, val;
+            long long fapno, val;
             char *end;
-            errno = 0;
-            num = strtoll(faps->key[k], &end, 10);
-            if (*end || end == faps->key[k] || num < 1 || num > EMOLIP_NFAPS) {
+            fapno = strtoll(faps->key[k], &end, 10);
+            if (*end || end == faps->key[k] || fapno < 1 ||
+                fapno > EMOLIP_NFAPS) {
                 rc = cli_error(CLI_EXIT_USAGE, "%s: JSON: frames[%zu].fap: "
                                "'%s' is not a FAP number (1 to 68)", src, i,
                                faps->key[k]);
@@ -669,8 +669,8 @@ static int load_json(render_anim *a, const char *text, size_t len)
                                "not a whole FAP value", src, i, faps->key[k]);
                 break;
             }
-            if (num > 2)
-                row[num - 1] = (int32_t)val;
+            if (fapno > 2)
+                row[fapno - 1] = (int32_t)val;
         }
     }
     if (rc == CLI_EXIT_OK && phonemes && phonemes->type == J_ARR) {
@@ -1284,8 +1284,7 @@ int cli_cmd_render(const cli_opts *o)
         rc = parse_chosen(&in.anim[0], r->frames ? r->frames : r->times,
                           r->times != NULL, &chosen, &nchosen);
     if (rc == CLI_EXIT_OK && (r->frames || r->times) && !r->sheet) {
-        if (rc == CLI_EXIT_OK && nchosen > 1 &&
-            (!o->output || strcmp(o->output, "-") == 0))
+        if (nchosen > 1 && (!o->output || strcmp(o->output, "-") == 0))
             rc = cli_error(CLI_EXIT_USAGE, "render: %zu frames need -o FILE "
                            "(FILE-N.svg each, or a pattern with %%d)", nchosen);
         int crop = r->crop == 2 ? FACE_CROP_LOWER : FACE_CROP_FULL;
