@@ -1273,7 +1273,7 @@ static void bench_startup(const emolip_db *db0, emolip_lang *const lang0[NLANGS]
         double p90 = quantile(t, (size_t)o->loads, 0.9);
         if (cases[c].what == LOAD_DB)
             fig->db_load_ms = med;
-        printf("| %s | %.3f | %.3f | %.3f | %.3f |\n", cases[c].name, first, med, t[0],
+        printf("| %s | %.4f | %.4f | %.4f | %.4f |\n", cases[c].name, first, med, t[0],
                p90);
     }
     printf("\ndata/default.emodb is %ld bytes.\n", size);

@@ -90,6 +90,7 @@ typedef struct state {
     logged log[MAX_LOG];
     int nlog, log_overflow;
     uint64_t *hash; /* of the frames pulled since the reset */
+    int verified;   /* this utterance was checked against a reference */
 } state;
 
 /* EMOLIP_FUZZ_TRACE=1 prints every operation to standard error, to read a
@@ -112,11 +113,20 @@ static void trace(const char *fmt, ...)
     fputc('\n', stderr);
 }
 
+/* A hash of every byte of a frame (the struct has no padding), eight at a
+ * time: the reference run compares hashes, not kept frames. */
 static uint64_t frame_hash(const emolip_frame *f)
 {
     const unsigned char *p = (const unsigned char *)f;
     uint64_t h = 1469598103934665603ull;
-    for (size_t i = 0; i < sizeof *f; i++)
+    size_t i = 0;
+    for (; i + 8 <= sizeof *f; i += 8) {
+        uint64_t w;
+        memcpy(&w, p + i, 8);
+        h = (h ^ w) * 1099511628211ull;
+        h ^= h >> 29;
+    }
+    for (; i < sizeof *f; i++)
         h = (h ^ p[i]) * 1099511628211ull;
     return h;
 }
@@ -202,8 +212,10 @@ static void record_frame(state *st, const emolip_frame *f)
  * block must give the same frames. */
 static void verify(state *st)
 {
-    if (st->set_overflow || st->log_overflow || st->pulled > MAX_VERIFY)
+    if (st->verified || st->set_overflow || st->log_overflow ||
+        st->pulled > MAX_VERIFY)
         return;
+    st->verified = 1;
     emolip_session *ref = NULL;
     FUZZ_CHECK(emolip_session_new(&ref, st->db, st->lang) == EMOLIP_OK);
     for (int i = 0; i < st->nset; i++) {
@@ -258,6 +270,7 @@ static void do_reset(state *st)
     st->info_last = -1;
     st->nlog = 0;
     st->log_overflow = 0;
+    st->verified = 0;
 }
 
 static void op_set(state *st, reader *r)
