@@ -874,6 +874,14 @@ static int next_frame(emolip_session *s, emolip_frame *f)
     if (s->finished && s->nframes_out >= s->total_frames)
         return EMOLIP_DONE;
     double x = (double)s->nframes_out / s->fps;
+    /* The phoneme sounding at x (the frame's phoneme, and the speech rate of
+     * the correlation rules) is known once the input reaches past x. The
+     * curves alone do not say so: the target points of phonemes of a few
+     * nanoseconds, kept 1 us apart (track_add), may lie past the end of the
+     * input (found by fuzz_session: such a frame said -1, not the phoneme
+     * pushed next, when streamed). */
+    if (!s->finished && x >= s->clock)
+        return EMOLIP_AGAIN;
     int64_t k[EMO_NL];
     for (int p = 0; p < EMO_NL; p++)
         if (!locate(s, &s->tr[p], x, &k[p]))

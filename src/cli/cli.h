@@ -82,6 +82,15 @@ void *cli_xrealloc(void *p, size_t size);
  * at least CLI_NUMBER_MAX bytes. Non-finite values are written "nan". */
 #define CLI_NUMBER_MAX 48
 const char *cli_fixed(char *buf, double x, int decimals);
+
+/* SVG writing shared by plot, evaluate and render: text escaped for XML
+ * (control characters dropped), and <text> and <line> elements with
+ * coordinates of two decimals whatever the locale. */
+void cli_xml_text(cli_buf *b, const char *s);
+void cli_svg_text(cli_buf *b, double x, double y, const char *cls,
+                  const char *anchor, const char *text);
+void cli_svg_line(cli_buf *b, const char *cls, double x1, double y1, double x2,
+                  double y2);
 /* Parses the whole string as a finite number (C locale, "." decimal
  * point); 0 on success, -1 otherwise. */
 int cli_parse_number(const char *s, double *out);

@@ -408,40 +408,17 @@ static double y_of(const figure *f, int k, double v)
 
 static const char *num(char *buf, double x) { return cli_fixed(buf, x, 2); }
 
-static void xml_text(cli_buf *b, const char *s)
-{
-    for (; *s; s++) {
-        switch (*s) {
-        case '&': cli_buf_puts(b, "&amp;"); break;
-        case '<': cli_buf_puts(b, "&lt;"); break;
-        case '>': cli_buf_puts(b, "&gt;"); break;
-        case '"': cli_buf_puts(b, "&quot;"); break;
-        case '\'': cli_buf_puts(b, "&apos;"); break;
-        default:
-            if ((unsigned char)*s >= 0x20 || *s == '\t')
-                cli_buf_add(b, s, 1);
-        }
-    }
-}
 
 static void draw_text(figure *f, double x, double y, const char *cls,
                       const char *anchor, const char *text)
 {
-    char a[CLI_NUMBER_MAX], b[CLI_NUMBER_MAX];
-    cli_buf_printf(&f->svg, "<text class=\"%s\" x=\"%s\" y=\"%s\" "
-                   "text-anchor=\"%s\">", cls, num(a, x), num(b, y), anchor);
-    xml_text(&f->svg, text);
-    cli_buf_puts(&f->svg, "</text>\n");
+    cli_svg_text(&f->svg, x, y, cls, anchor, text);
 }
 
 static void draw_line(figure *f, const char *cls, double x1, double y1,
                       double x2, double y2)
 {
-    char a[CLI_NUMBER_MAX], b[CLI_NUMBER_MAX], c[CLI_NUMBER_MAX],
-        d[CLI_NUMBER_MAX];
-    cli_buf_printf(&f->svg, "<line class=\"%s\" x1=\"%s\" y1=\"%s\" x2=\"%s\" "
-                   "y2=\"%s\"/>\n", cls, num(a, x1), num(b, y1), num(c, x2),
-                   num(d, y2));
+    cli_svg_line(&f->svg, cls, x1, y1, x2, y2);
 }
 
 static const char *const run_colour[2] = {"#d62728", "#1f77b4"};

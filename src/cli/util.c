@@ -309,3 +309,41 @@ int cli_parse_integer(const char *s, long long *out)
     *out = v;
     return 0;
 }
+
+/* ---- SVG ---- */
+
+void cli_xml_text(cli_buf *b, const char *s)
+{
+    for (; *s; s++) {
+        switch (*s) {
+        case '&': cli_buf_puts(b, "&amp;"); break;
+        case '<': cli_buf_puts(b, "&lt;"); break;
+        case '>': cli_buf_puts(b, "&gt;"); break;
+        case '"': cli_buf_puts(b, "&quot;"); break;
+        case '\'': cli_buf_puts(b, "&apos;"); break;
+        default:
+            if ((unsigned char)*s >= 0x20 || *s == '\t')
+                cli_buf_add(b, s, 1);
+        }
+    }
+}
+
+void cli_svg_text(cli_buf *b, double x, double y, const char *cls,
+                  const char *anchor, const char *text)
+{
+    char a[CLI_NUMBER_MAX], c[CLI_NUMBER_MAX];
+    cli_buf_printf(b, "<text class=\"%s\" x=\"%s\" y=\"%s\" text-anchor=\"%s\">",
+                   cls, cli_fixed(a, x, 2), cli_fixed(c, y, 2), anchor);
+    cli_xml_text(b, text);
+    cli_buf_puts(b, "</text>\n");
+}
+
+void cli_svg_line(cli_buf *b, const char *cls, double x1, double y1, double x2,
+                  double y2)
+{
+    char a[CLI_NUMBER_MAX], c[CLI_NUMBER_MAX], d[CLI_NUMBER_MAX],
+        e[CLI_NUMBER_MAX];
+    cli_buf_printf(b, "<line class=\"%s\" x1=\"%s\" y1=\"%s\" x2=\"%s\" y2=\"%s\"/>\n",
+                   cls, cli_fixed(a, x1, 2), cli_fixed(c, y1, 2), cli_fixed(d, x2, 2),
+                   cli_fixed(e, y2, 2));
+}

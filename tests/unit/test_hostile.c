@@ -582,6 +582,36 @@ static void test_durations(void)
     }
     CHECK(n == total && finite);
 
+    /* phonemes of a few nanoseconds: streamed as they come, the frames are
+     * those of one block (their target points, kept 1 us apart, lie past
+     * the end of the input; a frame there waits for the next phoneme) */
+    static const emolip_phoneme tiny[] = {
+        {"i", 0.06, -1, 0},   {"e", 0.0705, -1, 0}, {"i", 0.06, -1, 0},
+        {"e", 0.0705, -1, 0}, {"p", 5e-324, -1, 0}, {"p", 5e-324, -1, 0},
+        {"p", 5e-324, -1, 0}, {"i", 5e-324, 0, 0},  {"i", 5e-324, -1, 0},
+        {"p", 5e-324, -1, 0}, {"i", 0.06, -1, 0},   {"e", 0.0705, -1, 0}};
+    static const int pull_after[12] = {0, 1, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0};
+    emolip_frame streamed[400], block[400];
+    size_t ns = 0, nb = 0, got;
+    for (int pass = 0; pass < 2; pass++) {
+        emolip_session *t = new_session(lang_it);
+        emolip_session_set(t, EMOLIP_PARAM_FPS, 999.999);
+        emolip_frame *out = pass ? block : streamed;
+        size_t *cnt = pass ? &nb : &ns;
+        for (size_t i = 0; i < 12; i++) {
+            CHECK_STATUS(emolip_session_push_n(t, &tiny[i], 1, NULL), EMOLIP_OK);
+            while (!pass && pull_after[i] &&
+                   emolip_session_pull_n(t, out + *cnt, 400 - *cnt, &got) == EMOLIP_OK)
+                *cnt += got;
+        }
+        CHECK_STATUS(emolip_session_finish(t), EMOLIP_OK);
+        while (emolip_session_pull_n(t, out + *cnt, 400 - *cnt, &got) == EMOLIP_OK)
+            *cnt += got;
+        emolip_session_free(t);
+    }
+    CHECK(ns == nb && ns == 393);
+    CHECK(memcmp(streamed, block, ns * sizeof *streamed) == 0);
+
     /* an utterance longer than EMOLIP_MAX_UTTERANCE_S */
     CHECK_STATUS(emolip_session_reset(s), EMOLIP_OK);
     int rc = EMOLIP_OK;
