@@ -141,7 +141,7 @@ else()
 endif()
 
 # --- Rust -------------------------------------------------------------------
-find_program(EMOLIP_CARGO NAMES cargo HINTS /root/.cargo/bin $ENV{HOME}/.cargo/bin)
+find_program(EMOLIP_CARGO NAMES cargo HINTS $ENV{CARGO_HOME}/bin $ENV{HOME}/.cargo/bin)
 if(NOT EMOLIP_CARGO)
   emolip_bindings_skipped(bindings_rust_cargo_test "cargo not found (install Rust with rustup)")
   emolip_bindings_skipped(bindings_golden "cargo not found: Rust is one of the three")

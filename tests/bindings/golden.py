@@ -75,7 +75,7 @@ def main():
     ap.add_argument("--cargo-target-dir", default=None)
     a = ap.parse_args()
 
-    cargo = a.cargo or shutil.which("cargo") or "/root/.cargo/bin/cargo"
+    cargo = a.cargo or shutil.which("cargo") or os.path.expanduser("~/.cargo/bin/cargo")
     if not (os.path.isfile(cargo) and os.access(cargo, os.X_OK)):
         print("golden: cargo not found: the Rust third of the test cannot run; skipped")
         return SKIP
