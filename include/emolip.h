@@ -192,7 +192,11 @@ EMOLIP_API int emolip_db_load_mem(emolip_db **out, const char *data, size_t len,
 /* Frees a database. No session may still use it. NULL is harmless. */
 EMOLIP_API void emolip_db_free(emolip_db *db);
 
-/* Introspection. Strings are owned by the database and live as long as it. */
+/* Introspection. Strings are owned by the database and live as long as it;
+ * they are NULL, and counts negative, for a NULL or out-of-range argument.
+ * The functions with output pointers require them all and return ERR_ARG
+ * for a NULL one, ERR_RANGE for a number out of range, ERR_NOT_FOUND for an
+ * emotion the database lacks. */
 EMOLIP_API int emolip_db_format_version(const emolip_db *db);
 EMOLIP_API const char *emolip_db_name(const emolip_db *db);
 /* Where the data came from (how it was recorded or generated), as text. */
@@ -279,7 +283,8 @@ EMOLIP_API int emolip_lang_lookup(const emolip_lang *lang, const emolip_db *db,
  * A recorded emotion is the matrix with a single row of ones. */
 typedef struct emolip_emotion emolip_emotion;
 
-/* A recorded emotion by id, or by name ("neutral" ... "sadness"). */
+/* A recorded emotion by id (ERR_RANGE outside 0..6), or by name ("neutral"
+ * ... "sadness"; ERR_NOT_FOUND for another). */
 EMOLIP_API int emolip_emotion_recorded(emolip_emotion **out, int emotion);
 EMOLIP_API int emolip_emotion_from_name(emolip_emotion **out, const char *name);
 /* A new emotion from matrix[row * 7 + column]. Every value must be finite

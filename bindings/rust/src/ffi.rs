@@ -439,7 +439,11 @@ extern "C" {
     /// Frees a database. No session may still use it. NULL is harmless.
     pub fn emolip_db_free(db: *mut emolip_db);
 
-    /// Introspection. Strings are owned by the database and live as long as it.
+    /// Introspection. Strings are owned by the database and live as long as it;
+    /// they are NULL, and counts negative, for a NULL or out-of-range argument.
+    /// The functions with output pointers require them all and return ERR_ARG
+    /// for a NULL one, ERR_RANGE for a number out of range, ERR_NOT_FOUND for an
+    /// emotion the database lacks.
     pub fn emolip_db_format_version(db: *const emolip_db) -> c_int;
 
     pub fn emolip_db_name(db: *const emolip_db) -> *const c_char;
@@ -547,7 +551,8 @@ extern "C" {
         out: *mut emolip_lookup,
     ) -> c_int;
 
-    /// A recorded emotion by id, or by name ("neutral" ... "sadness").
+    /// A recorded emotion by id (ERR_RANGE outside 0..6), or by name ("neutral"
+    /// ... "sadness"; ERR_NOT_FOUND for another).
     pub fn emolip_emotion_recorded(out: *mut *mut emolip_emotion, emotion: c_int) -> c_int;
 
     pub fn emolip_emotion_from_name(out: *mut *mut emolip_emotion, name: *const c_char) -> c_int;
