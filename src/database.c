@@ -730,6 +730,12 @@ static int parse_fap(db_parser *p)
     if (n < 1 || n > EMOLIP_NFAPS)
         return fail(p, EMOLIP_ERR_RANGE, "'fap': FAP %ld is out of range [1, %d]", n,
                     EMOLIP_NFAPS);
+    /* a frame masking them could not be written (see writers.c; found by
+     * fuzz_db) */
+    if (n <= 2)
+        return fail(p, EMOLIP_ERR_RANGE,
+                    "'fap': FAP %ld (%s) is not a single value: the engine drives "
+                    "FAPs 3 to %d", n, n == 1 ? "viseme" : "expression", EMOLIP_NFAPS);
     const char *param = r->tok[2];
     int lip = emo_lip_parse(param);
     if (lip < 0)

@@ -32,6 +32,13 @@ void emo_fap_mask(const emo_rules *r, uint8_t mask[EMOLIP_NFAPS])
         mask[r->fapmap[i].fap - 1] = 1;
     for (size_t i = 0; i < sizeof rule_faps / sizeof rule_faps[0]; i++)
         mask[rule_faps[i] - 1] = 1;
+    /* rule 1 moves the inner lips back even where the mapping leaves them
+     * out, and a frame drives every FAP it moves (found by fuzz_db: a
+     * database without 'fap 5' gave FAP 5 values under a mask of 0) */
+    for (int i = 0; i < 3; i++) {
+        mask[inner_upper[i] - 1] = 1;
+        mask[inner_lower[i] - 1] = 1;
+    }
 }
 
 /* x rounded to the nearest integer, halves away from zero, clamped to

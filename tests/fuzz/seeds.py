@@ -33,6 +33,67 @@ def copy(target, name, src):
 # ---- text formats: the shipped files and a few small ones -------------------
 
 copy("db", "default.emodb", "data/default.emodb")
+
+
+def tiny_db():
+    """The default database cut down to 3 vowels, 4 consonants, 2 contexts and
+    2 emotions: 8 KB, small enough for the fuzzer to mutate into every part
+    (the 125 KB default is beyond its input size)."""
+    vowels, consonants = ["a", "i", "u"], ["b", "m", "f", "s"]
+    keep_ctx = [0, 2]  # the a and i columns of "contexts a e i o u"
+    keep_emotions = {"neutral", "joy"}
+    out, emotion, block = [], None, None
+    with open(os.path.join(ROOT, "data/default.emodb")) as f:
+        lines = f.read().split("\n")
+    for line in lines:
+        w = line.split()
+        if not w or line.startswith("#"):
+            if emotion is None or emotion in keep_emotions:
+                out.append(line if not line.startswith("#  ") else "")
+            continue
+        key = w[0]
+        if key == "provenance":
+            continue
+        if key == "viseme":
+            if w[1] in vowels + consonants:
+                out.append(line)
+            continue
+        if key == "contexts":
+            out.append("contexts a i")
+            continue
+        if key == "group":
+            members = [m for m in w[2].split(",") if m in consonants]
+            if members:
+                out.append(" ".join([w[0], w[1], ",".join(members)] + w[3:]))
+            continue
+        if key == "emotion":
+            emotion = w[1]
+            if emotion in keep_emotions:
+                out.append(line)
+            continue
+        if key in ("vowel", "consonant"):
+            block = (key, w[1])
+            if emotion in keep_emotions and w[1] in vowels + consonants:
+                out.append(line)
+            continue
+        if block and key in ("ULH", "LLH", "JAW", "LW", "UP", "LP", "LC"):
+            if emotion not in keep_emotions or block[1] not in vowels + consonants:
+                continue
+            if block[0] == "consonant":
+                pairs = [w[1 + 2 * c: 3 + 2 * c] for c in keep_ctx]
+                out.append(" ".join([key] + [x for pr in pairs for x in pr]))
+            else:
+                out.append(line)
+            continue
+        out.append(line)
+    out = [l for l in out if l != ""]
+    out = out[out.index("emolip-db 1"):]
+    out[out.index("name default")] = ("name tiny\n"
+                                      "provenance cut from default.emodb by tests/fuzz/seeds.py")
+    return "\n".join(out) + "\n"
+
+
+put("db", "tiny.emodb", tiny_db())
 put("db", "empty", "")
 put("db", "format-only", "emolip-db 1\n")
 put("db", "bad-version", "emolip-db 99\nname x\n")

@@ -847,6 +847,51 @@ static void test_names(void)
         CHECK_CONTAINS(err, "'y'");
     }
     free(bad);
+
+    /* a database mapping FAP 1 or 2, which no frame may drive */
+    const char *fap3 = strstr(db_text, "\nfap 3 JAW");
+    CHECK(fap3 != NULL);
+    if (fap3) {
+        char *m = malloc(db_len + 1);
+        memcpy(m, db_text, db_len + 1);
+        m[fap3 - db_text + 5] = '2';
+        CHECK_STATUS(load_mem(0, m, db_len, "fap.emodb", err, sizeof err), EMOLIP_ERR_RANGE);
+        CHECK_CONTAINS(err, "'fap': FAP 2 (expression) is not a single value");
+        free(m);
+    }
+    /* a database that does not map an inner lip: rule 1 moves it all the
+     * same, and the frames say they drive it */
+    const char *fap5 = strstr(db_text, "\nfap 5 LLH");
+    CHECK(fap5 != NULL);
+    if (fap5) {
+        const char *eol = strchr(fap5 + 1, '\n');
+        size_t head = (size_t)(fap5 - db_text), tail = db_len - (size_t)(eol - db_text);
+        char *m = malloc(db_len + 1);
+        memcpy(m, db_text, head);
+        memcpy(m + head, eol, tail);
+        emolip_db *d5 = NULL;
+        CHECK_STATUS(emolip_db_load_mem(&d5, m, head + tail, "nofap5.emodb", err, sizeof err),
+                     EMOLIP_OK);
+        free(m);
+        emolip_session *s5 = NULL;
+        if (d5 && emolip_session_new(&s5, d5, lang_it) == EMOLIP_OK) {
+            static const char *const word[] = {"#", "a1", "m", "p", "a", "#"};
+            for (int i = 0; i < 6; i++)
+                emolip_session_push(s5, word[i], 0.1, -1);
+            emolip_session_finish(s5);
+            emolip_frame f;
+            int moved = 0, unmasked = 0;
+            while (emolip_session_pull(s5, &f) == EMOLIP_OK) {
+                moved += f.fap[4] != 0;
+                for (int i = 0; i < EMOLIP_NFAPS; i++)
+                    unmasked += !f.mask[i] && f.fap[i] != 0;
+            }
+            CHECK(moved > 0 && f.mask[4] == 1);
+            CHECK(unmasked == 0);
+        }
+        emolip_session_free(s5);
+        emolip_db_free(d5);
+    }
 }
 
 /* ---- matrices ---------------------------------------------------------------- */
