@@ -7,7 +7,10 @@ Text seeds (databases, tables, matrices, phoneme files) are small files made
 by hand or copied from the shipped data; binary seeds (the writer's and the
 session's inputs) are encoded here from a readable description. Inputs that
 found bugs are kept as regress-* files; those the fuzzers made are copied
-into the corpora by hand, not written here. Existing files are overwritten."""
+into the corpora by hand, not written here. The files with 40-hex names are
+a coverage-minimised set of what the fuzzers found (libFuzzer's -merge=1, see
+docs/ROBUSTNESS.md), not written here either. Existing files are
+overwritten."""
 import os
 import shutil
 import struct
