@@ -287,9 +287,9 @@ typedef struct emolip_emotion emolip_emotion;
  * ... "sadness"; ERR_NOT_FOUND for another). */
 EMOLIP_API int emolip_emotion_recorded(emolip_emotion **out, int emotion);
 EMOLIP_API int emolip_emotion_from_name(emolip_emotion **out, const char *name);
-/* A new emotion from matrix[row * 7 + column]. Every value must be finite
- * and every column must sum to 1 (within 1e-6); err names the first column
- * that does not. name (may be NULL: "custom") is copied. */
+/* A new emotion from matrix[row * 7 + column]. Every value must lie in
+ * -10..10 and every column must sum to 1 (within 1e-6); err names the first
+ * column that does not. name (may be NULL: "custom") is copied. */
 EMOLIP_API int emolip_emotion_from_matrix(emolip_emotion **out,
                                           const char *name,
                                           const double matrix[49], char *err,

@@ -636,7 +636,7 @@ static void write_svg(const evaluation *ev, cli_buf *out)
         draw_path(&f, k, "measured", "measured", "#000000", 0, ev->m->t, NULL,
                   ev->m->n, 0, ev->m, curve_param(c));
         for (int r = 0; r < ev->nruns; r++) {
-            char run[8];
+            char run[16];
             snprintf(run, sizeof run, "%d", r + 1);
             const generated *g = &ev->run[r].gen;
             draw_path(&f, k, "generated", run, run_colour[r], r == 1, NULL,

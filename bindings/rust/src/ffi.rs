@@ -557,9 +557,9 @@ extern "C" {
 
     pub fn emolip_emotion_from_name(out: *mut *mut emolip_emotion, name: *const c_char) -> c_int;
 
-    /// A new emotion from matrix\[row \* 7 + column\]. Every value must be finite
-    /// and every column must sum to 1 (within 1e-6); err names the first column
-    /// that does not. name (may be NULL: "custom") is copied.
+    /// A new emotion from matrix\[row \* 7 + column\]. Every value must lie in
+    /// -10..10 and every column must sum to 1 (within 1e-6); err names the first
+    /// column that does not. name (may be NULL: "custom") is copied.
     pub fn emolip_emotion_from_matrix(
         out: *mut *mut emolip_emotion,
         name: *const c_char,
