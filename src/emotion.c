@@ -304,17 +304,11 @@ int emolip_emotion_load_mem(emolip_emotion **out, const char *data, size_t len,
                             const char *source_name, char *err, size_t errcap)
 {
     const char *source = source_name ? source_name : "<memory>";
-    if (err && errcap > 0)
-        err[0] = '\0';
-    if (!out)
-        return emo_err(err, errcap, EMOLIP_ERR_ARG, "%s: no output pointer given",
-                       source);
-    *out = NULL;
-    if (!data && len > 0)
-        return emo_err(err, errcap, EMOLIP_ERR_ARG, "%s: no data given", source);
-    if (len > EMO_MAX_FILE_BYTES)
-        return emo_err(err, errcap, EMOLIP_ERR_LIMIT, "%s: larger than %u bytes",
-                       source, EMO_MAX_FILE_BYTES);
+    if (out)
+        *out = NULL;
+    int rc0 = emo_load_check(out != NULL, data, len, source, err, errcap);
+    if (rc0 != EMOLIP_OK)
+        return rc0;
     emo_parser *p = calloc(1, sizeof *p);
     if (!p)
         return emo_err(err, errcap, EMOLIP_ERR_NOMEM, "%s: out of memory", source);

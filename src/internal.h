@@ -249,6 +249,12 @@ int emo_err(char *err, size_t errcap, int status, const char *fmt, ...)
 #endif
     ;
 
+/* The checks every _load_mem makes first (the caller has set *out to NULL):
+ * clears err, refuses a missing output pointer, NULL data with len > 0 and
+ * len over the file limit. */
+int emo_load_check(int have_out, const char *data, size_t len,
+                   const char *source, char *err, size_t errcap);
+
 /* Reads a whole file (at most EMO_MAX_FILE_BYTES) into a new NUL-terminated
  * buffer; *len excludes the NUL. */
 int emo_read_file(const char *path, char **data, size_t *len, char *err,

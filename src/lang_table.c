@@ -697,16 +697,12 @@ static int build(parser *p, emolip_lang **out)
 int emolip_lang_load_mem(emolip_lang **out, const char *data, size_t len,
                          const char *source_name, char *err, size_t errcap)
 {
-    if (err && errcap > 0)
-        err[0] = '\0';
-    if (!out)
-        return emo_err(err, errcap, EMOLIP_ERR_ARG, "no output handle given");
-    *out = NULL;
-    if (!data && len > 0)
-        return emo_err(err, errcap, EMOLIP_ERR_ARG, "no data given");
-    if (len > EMO_MAX_FILE_BYTES)
-        return emo_err(err, errcap, EMOLIP_ERR_LIMIT, "%s: larger than %u bytes",
-                       source_name ? source_name : "<memory>", EMO_MAX_FILE_BYTES);
+    if (out)
+        *out = NULL;
+    int rc0 = emo_load_check(out != NULL, data, len,
+                             source_name ? source_name : "<memory>", err, errcap);
+    if (rc0 != EMOLIP_OK)
+        return rc0;
 
     parser *p = calloc(1, sizeof *p);
     if (!p)

@@ -21,6 +21,22 @@ int emo_err(char *err, size_t errcap, int status, const char *fmt, ...)
     return status;
 }
 
+int emo_load_check(int have_out, const char *data, size_t len,
+                   const char *source, char *err, size_t errcap)
+{
+    if (err && errcap > 0)
+        err[0] = '\0';
+    if (!have_out)
+        return emo_err(err, errcap, EMOLIP_ERR_ARG, "%s: no output pointer given",
+                       source);
+    if (!data && len > 0)
+        return emo_err(err, errcap, EMOLIP_ERR_ARG, "%s: no data given", source);
+    if (len > EMO_MAX_FILE_BYTES)
+        return emo_err(err, errcap, EMOLIP_ERR_LIMIT, "%s: larger than %u bytes",
+                       source, EMO_MAX_FILE_BYTES);
+    return EMOLIP_OK;
+}
+
 void emo_strlcpy(char *dst, const char *src, size_t cap)
 {
     if (cap == 0)

@@ -660,14 +660,11 @@ static void test_matrix_emotion(void)
     const emolip_phoneme_info *bj = info_of(&j, "b", 0), *bn = info_of(&n, "b", 0);
     CHECK(b && bj && bn);
     if (b && bj && bn) {
-        double want = 0.2 * bn->target_value[EMOLIP_LIP_LW][0] +
-                      0.8 * bj->target_value[EMOLIP_LIP_LW][0];
-        /* the rate factor differs with the emotion's reference durations,
-         * so compare before it */
-        CHECK(fabs(b->target_value[EMOLIP_LIP_LW][0] / b->rate_factor -
-                   (0.2 * bn->target_value[EMOLIP_LIP_LW][0] / bn->rate_factor +
-                    0.8 * bj->target_value[EMOLIP_LIP_LW][0] / bj->rate_factor)) <
-              0.05 + 0 * want);
+        /* the matrix mixes the targets linearly; the rate factor differs with
+         * the emotion's reference durations, so compare before it */
+        double mixed = 0.2 * bn->target_value[EMOLIP_LIP_LW][0] / bn->rate_factor +
+                       0.8 * bj->target_value[EMOLIP_LIP_LW][0] / bj->rate_factor;
+        CHECK_NEAR(b->target_value[EMOLIP_LIP_LW][0] / b->rate_factor, mixed, 1e-9);
     }
     emolip_session_free(s);
     emolip_emotion_free(e);
