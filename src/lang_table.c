@@ -1113,17 +1113,26 @@ static void share_add(const emolip_lang *lang, const char *sym, size_t times, sh
 
 /* The share of symbols a table knows: for the choice of a table. An
  * utterance repeats a few dozen symbols: each distinct one is looked up
- * once, with its count (a small table of them; past its room, the rest one
- * by one). The counts, and so the shares, are the same either way. */
+ * once, with its count (a small table of them, made once for all the tables
+ * a choice compares; past its room, every symbol one by one). The counts,
+ * and so the shares, are the same either way. */
 #define SHARE_SLOTS 512
-double emo_lang_known_share(const emolip_lang *lang, const char *const *symbols,
-                            size_t n, double *as_written)
+
+typedef struct share_syms {
+    const char *sym[SHARE_SLOTS]; /* NULL: a free slot */
+    size_t count[SHARE_SLOTS];
+    const char *const *all; /* the symbols as given, when they did not fit */
+    size_t n;
+    int full;
+} share_syms;
+
+static void share_collect(share_syms *s, const char *const *symbols, size_t n)
 {
-    share_count c = {0, 0, 0, 0};
-    const char *slot_sym[SHARE_SLOTS];
-    size_t slot_n[SHARE_SLOTS];
     int used = 0;
-    memset(slot_sym, 0, sizeof slot_sym);
+    memset(s->sym, 0, sizeof s->sym);
+    s->all = symbols;
+    s->n = n;
+    s->full = 0;
     for (size_t i = 0; i < n; i++) {
         const char *sym = symbols[i];
         if (!sym || !*sym)
@@ -1132,26 +1141,46 @@ double emo_lang_known_share(const emolip_lang *lang, const char *const *symbols,
         for (const unsigned char *q = (const unsigned char *)sym; *q; q++)
             h = (h ^ *q) * 16777619u;
         size_t k = h & (SHARE_SLOTS - 1);
-        while (slot_sym[k] && strcmp(slot_sym[k], sym) != 0)
+        while (s->sym[k] && strcmp(s->sym[k], sym) != 0)
             k = (k + 1) & (SHARE_SLOTS - 1);
-        if (slot_sym[k]) {
-            slot_n[k]++;
+        if (s->sym[k]) {
+            s->count[k]++;
         } else if (used < SHARE_SLOTS / 2) {
-            slot_sym[k] = sym;
-            slot_n[k] = 1;
+            s->sym[k] = sym;
+            s->count[k] = 1;
             used++;
         } else {
-            share_add(lang, sym, 1, &c); /* the table of symbols is full */
+            s->full = 1; /* too many distinct symbols: one by one */
+            return;
         }
     }
-    for (size_t k = 0; k < SHARE_SLOTS; k++)
-        if (slot_sym[k])
-            share_add(lang, slot_sym[k], slot_n[k], &c);
+}
+
+static double share_of(const emolip_lang *lang, const share_syms *s, double *as_written)
+{
+    share_count c = {0, 0, 0, 0};
+    if (s->full) {
+        for (size_t i = 0; i < s->n; i++)
+            if (s->all[i] && *s->all[i])
+                share_add(lang, s->all[i], 1, &c);
+    } else {
+        for (size_t k = 0; k < SHARE_SLOTS; k++)
+            if (s->sym[k])
+                share_add(lang, s->sym[k], s->count[k], &c);
+    }
     if (as_written)
         *as_written = c.sounds ? (double)c.exact / (double)c.sounds : 0.0;
     if (c.sounds == 0)
         return c.silences > 0 ? 1.0 : 0.0;
     return (double)c.known / (double)c.sounds;
+}
+
+double emo_lang_known_share(const emolip_lang *lang, const char *const *symbols,
+                            size_t n, double *as_written)
+{
+    share_syms s;
+    share_collect(&s, symbols, n);
+    return share_of(lang, &s, as_written);
 }
 
 int emolip_lang_coverage(const emolip_lang *lang, const char *const *symbols, size_t n,
@@ -1258,6 +1287,12 @@ int emolip_lang_choose(const char *lang_name, const char *const *symbols, size_t
     }
     char best[EMO_MAX_NAME * 2] = "";
     double best_share = -1.0, best_exact = -1.0;
+    share_syms *syms = malloc(sizeof *syms);
+    if (!syms) {
+        free(names);
+        return EMOLIP_ERR_NOMEM;
+    }
+    share_collect(syms, symbols, n);
     for (int rank = 0; rank < 2; rank++) {
         for (char *name = names; *name;) {
             char *end = strchr(name, '\n');
@@ -1270,7 +1305,7 @@ int emolip_lang_choose(const char *lang_name, const char *const *symbols, size_t
                         EMOLIP_OK &&
                     emolip_lang_load(&lang, path, err, sizeof err) == EMOLIP_OK) {
                     double exact = 0.0;
-                    double share = emo_lang_known_share(lang, symbols, n, &exact);
+                    double share = share_of(lang, syms, &exact);
                     /* more symbols known; as many, but more of them in the
                      * table's own letter case (SAMPA's V is en-sampa's, not
                      * en's v folded) */
@@ -1289,6 +1324,7 @@ int emolip_lang_choose(const char *lang_name, const char *const *symbols, size_t
         }
     }
     free(names);
+    free(syms);
     if (best_share < 0.0)
         return EMOLIP_ERR_NOT_FOUND;
     if (known_fraction)

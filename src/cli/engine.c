@@ -598,19 +598,24 @@ int cli_run_push(cli_run *r, const cli_utt *u)
 {
     int64_t unknown_before = emolip_session_counter(r->s, EMOLIP_COUNT_UNKNOWN);
     size_t sounds = 0;
+    cli_expr x;
+    int x_of = -2; /* the expr index x was made from: -2 none yet */
     for (size_t i = 0; i < u->n; i++) {
         const cli_phone *ph = &u->phone[i];
         const char *symbol = resolve(r, ph->symbol);
         double seconds = (double)ph->ticks / (double)CLI_TICKS_PER_SECOND;
-        cli_expr x;
-        cli_expr_effective(&r->set, r->track, r->ticks + ph->ticks / 2,
-                           ph->expr >= 0 && (size_t)ph->expr < u->nexpr
-                               ? &u->expr[ph->expr]
-                               : NULL,
-                           &x);
-        int rc0 = give(r, &x);
-        if (rc0 != CLI_EXIT_OK)
-            return rc0;
+        int of = ph->expr >= 0 && (size_t)ph->expr < u->nexpr ? ph->expr : -1;
+        /* without an --emotion-track, what a phoneme asks for depends on its
+         * own expression alone: a run of phonemes with the same one asks for
+         * the same (and give() has nothing to change) */
+        if (r->track || of != x_of) {
+            cli_expr_effective(&r->set, r->track, r->ticks + ph->ticks / 2,
+                               of >= 0 ? &u->expr[of] : NULL, &x);
+            int rc0 = give(r, &x);
+            if (rc0 != CLI_EXIT_OK)
+                return rc0;
+            x_of = of;
+        }
         remember_given(r, &x);
         r->ticks += ph->ticks;
         r->pushed++;

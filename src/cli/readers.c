@@ -211,7 +211,12 @@ int cli_parse_phonemes(cli_utt *out, const char *source, const char *text, size_
     out->cap = n ? n : 1;
     for (size_t i = 0; i < n; i++) {
         cli_phone *ph = &out->phone[out->n++];
-        snprintf(ph->symbol, sizeof ph->symbol, "%s", emolip_phonemes_symbol(p, i));
+        const char *sym = emolip_phonemes_symbol(p, i);
+        size_t sn = strlen(sym); /* shorter than EMOLIP_MAX_SYMBOL: the reader's rule */
+        if (sn >= sizeof ph->symbol)
+            sn = sizeof ph->symbol - 1;
+        memcpy(ph->symbol, sym, sn);
+        ph->symbol[sn] = '\0';
         ph->ticks = emolip_phonemes_duration_ticks(p, i);
         ph->line = emolip_phonemes_line(p, i);
         ph->expr = -1;
