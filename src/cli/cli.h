@@ -256,6 +256,11 @@ struct cli_opts;
  * message", with a hint; returns CLI_EXIT_OK or CLI_EXIT_USAGE. */
 int cli_parse_phonemes(cli_utt *out, const char *source, const char *text,
                        size_t len, int format, const struct cli_opts *o);
+/* memory.c: the allocator kept from giving freed memory back (at start),
+ * and the pages an input of some size will need asked for at once. */
+void cli_memory_init(void);
+void cli_prefault(size_t bytes);
+
 /* Reads a file ("-": standard input) and parses it. */
 int cli_load_phonemes(cli_utt *out, const char *path, int format,
                       const struct cli_opts *o);

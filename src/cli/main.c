@@ -8,9 +8,6 @@
 
 #include <stdlib.h>
 #include <string.h>
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 
 typedef struct command {
     const char *name;
@@ -213,24 +210,9 @@ static int flush_stdout(int status)
     return status;
 }
 
-/* A run allocates a few large arrays (the phonemes read, their copy, the
- * output buffers) and frees some before the next: with glibc's defaults each
- * comes from its own mapping and goes back to the system when freed, so the
- * next touches fresh pages, each a page fault (an hour of speech to .fap:
- * 2,120 faults, a tenth of the run's time in a virtual machine). Kept in
- * the heap, freed memory is reused: 1,600 faults. The process is short-lived
- * or small (say), so holding freed memory costs nothing. */
-static void tune_allocator(void)
-{
-#if defined(__GLIBC__) && defined(M_MMAP_THRESHOLD) && defined(M_TRIM_THRESHOLD)
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);
-    mallopt(M_TRIM_THRESHOLD, 64 << 20);
-#endif
-}
-
 int main(int argc, char **argv)
 {
-    tune_allocator();
+    cli_memory_init();
     if (argc < 2) {
         print_program_help(stderr);
         return CLI_EXIT_USAGE;

@@ -14,6 +14,8 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <stdint.h>
+#include <sys/stat.h>
 
 /* ---- formats: the library's, numbered from 1 (0 is CLI_IN_AUTO) ---- */
 
@@ -161,10 +163,12 @@ static void track_of(const emolip_phonemes *p, size_t i, const char *source, cli
     ph->expr = cli_utt_expr(u, &x);
 }
 
-int cli_parse_phonemes(cli_utt *out, const char *source, const char *text, size_t len,
-                       int format, const cli_opts *o)
+/* Reads the text with the library's reader into *out (the first half of
+ * cli_parse_phonemes; its warnings are said). */
+static int read_phonemes(emolip_phonemes **out, const char *source, const char *text,
+                         size_t len, int format, const cli_opts *o)
 {
-    snprintf(out->source, sizeof out->source, "%s", source);
+    *out = NULL;
     const char *seen = emolip_phonemes_sniff(text, len);
     /* what is not phonemes (bytes that are not text: the library, which
      * names the line of a NUL byte in a file of a known format) */
@@ -206,6 +210,14 @@ int cli_parse_phonemes(cli_utt *out, const char *source, const char *text, size_
     }
     for (size_t w = 0; w < emolip_phonemes_warning_count(p); w++)
         cli_warning("%s", emolip_phonemes_warning(p, w, NULL));
+    *out = p;
+    return CLI_EXIT_OK;
+}
+
+/* The second half: the phonemes read become the utterance (and p is
+ * freed). */
+static void take_phonemes(cli_utt *out, const char *source, emolip_phonemes *p)
+{
     size_t n = emolip_phonemes_count(p);
     out->phone = cli_xrealloc(NULL, (n ? n : 1) * sizeof *out->phone);
     out->cap = n ? n : 1;
@@ -223,16 +235,37 @@ int cli_parse_phonemes(cli_utt *out, const char *source, const char *text, size_
         track_of(p, i, source, out, ph);
     }
     emolip_phonemes_free(p);
-    return CLI_EXIT_OK;
+}
+
+int cli_parse_phonemes(cli_utt *out, const char *source, const char *text, size_t len,
+                       int format, const cli_opts *o)
+{
+    snprintf(out->source, sizeof out->source, "%s", source);
+    emolip_phonemes *p = NULL;
+    int rc = read_phonemes(&p, source, text, len, format, o);
+    if (rc == CLI_EXIT_OK)
+        take_phonemes(out, source, p);
+    return rc;
 }
 
 int cli_load_phonemes(cli_utt *out, const char *path, int format, const cli_opts *o)
 {
+    const char *source = cli_display_name(path);
+    snprintf(out->source, sizeof out->source, "%s", source);
     cli_buf text = {0};
+    emolip_phonemes *p = NULL;
+    /* the text, the phonemes read and their copy: about 8 bytes for each of
+     * the text's, with the output's buffers */
+    struct stat st;
+    if (strcmp(path, "-") != 0 && stat(path, &st) == 0 && st.st_size > 0 &&
+        (uintmax_t)st.st_size < SIZE_MAX / 16)
+        cli_prefault((size_t)st.st_size * 8 + ((size_t)2 << 20));
     int rc = cli_read_all(path, &text);
     if (rc == CLI_EXIT_OK)
-        rc = cli_parse_phonemes(out, cli_display_name(path), text.data ? text.data : "",
-                                text.len, format, o);
+        rc = read_phonemes(&p, source, text.data ? text.data : "", text.len, format, o);
+    /* the text goes first: the utterance's copy reuses its memory */
     cli_buf_free(&text);
+    if (rc == CLI_EXIT_OK)
+        take_phonemes(out, source, p);
     return rc;
 }
