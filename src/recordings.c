@@ -182,33 +182,51 @@ void emo_rec_shift(emo_rec *r, const double offset[EMO_NL])
 
 /* ---- labels ---- */
 
+/* s equals word (lower case) in any ASCII case */
+static int same_word(const char *s, const char *word)
+{
+    for (; *s && *word; s++, word++)
+        if ((*s >= 'A' && *s <= 'Z' ? *s - 'A' + 'a' : *s) != *word)
+            return 0;
+    return !*s && !*word;
+}
+
 int emo_is_silence(const char *s)
 {
     /* silences, pauses and noises of the phone sets (lang_tables/README.md):
      * MAUS's <p:>, <p>, <nib>, <usb>; Buckeye's {B_TRANS}, {E_TRANS},
-     * IVER, VOCNOISE, NOISE, LAUGH; TIMIT's epi */
-    static const char *const spellings[] = {
-        "#",      "_",     "pau",   "sil",       "sp",        "h#",   "<sil>",
-        "silence", "<p:>", "<p>",   "<nib>",     "<usb>",     "{b_trans}",
-        "{e_trans}", "iver", "vocnoise", "noise", "laugh",   "epi"};
+     * IVER, VOCNOISE, NOISE, LAUGH; TIMIT's epi. By their first letter:
+     * most phonemes' is none of these, and the rest differ in the second. */
     if (!*s)
         return 1;
-    char first = *s >= 'A' && *s <= 'Z' ? (char)(*s - 'A' + 'a') : *s;
-    for (size_t i = 0; i < sizeof spellings / sizeof spellings[0]; i++) {
-        if (spellings[i][0] != first)
-            continue; /* a phoneme's symbol, most of the time */
-        const char *a = s, *b = spellings[i];
-        while (*a && *b) {
-            char x = *a >= 'A' && *a <= 'Z' ? (char)(*a - 'A' + 'a') : *a;
-            if (x != *b)
-                break;
-            a++;
-            b++;
-        }
-        if (!*a && !*b)
-            return 1;
+    switch (*s >= 'A' && *s <= 'Z' ? *s - 'A' + 'a' : *s) {
+    case '#':
+    case '_':
+        return s[1] == '\0';
+    case 'p':
+        return same_word(s, "pau");
+    case 's':
+        return same_word(s, "sil") || same_word(s, "sp") || same_word(s, "silence");
+    case 'h':
+        return same_word(s, "h#");
+    case '<':
+        return same_word(s, "<sil>") || same_word(s, "<p:>") || same_word(s, "<p>") ||
+               same_word(s, "<nib>") || same_word(s, "<usb>");
+    case '{':
+        return same_word(s, "{b_trans}") || same_word(s, "{e_trans}");
+    case 'i':
+        return same_word(s, "iver");
+    case 'v':
+        return same_word(s, "vocnoise");
+    case 'n':
+        return same_word(s, "noise");
+    case 'l':
+        return same_word(s, "laugh");
+    case 'e':
+        return same_word(s, "epi");
+    default:
+        return 0;
     }
-    return 0;
 }
 
 static emo_lseg *seg_add(emo_labels *l, size_t *cap)

@@ -529,6 +529,24 @@ static void test_choose(void)
           strcmp(tiny, "en") == 0);
 }
 
+/* The pause and noise labels every table reads as a pause, in any case,
+ * and words that only begin like them. */
+static void test_silences(void)
+{
+    static const char *const yes[] = {"", "#", "_", "pau", "PAU", "sil", "SIL", "sp", "h#",
+                                      "H#", "silence", "<sil>", "<p:>", "<P:>", "<p>", "<nib>",
+                                      "<usb>", "{B_TRANS}", "{e_trans}", "IVER", "VOCNOISE",
+                                      "noise", "LAUGH", "epi"};
+    static const char *const no[] = {"a", "p", "pa", "paus", "s", "si", "sils", "spn", "h",
+                                     "h##", "<", "<p", "<p:", "{B_TRANS", "iv", "ivers",
+                                     "noises", "laughs", "ep", "e", "##", "__", "i", "n",
+                                     "l", "v", "voc", "sh", "<sil", "si#"};
+    for (size_t i = 0; i < sizeof yes / sizeof yes[0]; i++)
+        CHECK_MSG(emo_is_silence(yes[i]), "'%s' is a silence", yes[i]);
+    for (size_t i = 0; i < sizeof no / sizeof no[0]; i++)
+        CHECK_MSG(!emo_is_silence(no[i]), "'%s' is not a silence", no[i]);
+}
+
 int main(void)
 {
     char path[1024], err[512] = "";
@@ -537,6 +555,7 @@ int main(void)
         printf("skipped: %s does not load: %s\n", path, err);
         return 77;
     }
+    test_silences();
     test_marks_ipa();
     test_marks_xsampa();
     test_format_version();
