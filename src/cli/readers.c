@@ -255,9 +255,10 @@ int cli_load_phonemes(cli_utt *out, const char *path, int format, const cli_opts
     cli_buf text = {0};
     emolip_phonemes *p = NULL;
     /* the text, the phonemes read and their copy: about 8 bytes for each of
-     * the text's, with the output's buffers */
+     * the text's, with the output's buffers (for a large file: a small one's
+     * pages are few, and an output as small touches little of its buffers) */
     struct stat st;
-    if (strcmp(path, "-") != 0 && stat(path, &st) == 0 && st.st_size > 0 &&
+    if (strcmp(path, "-") != 0 && stat(path, &st) == 0 && st.st_size >= (128 << 10) &&
         (uintmax_t)st.st_size < SIZE_MAX / 16)
         cli_prefault((size_t)st.st_size * 8 + ((size_t)2 << 20));
     int rc = cli_read_all(path, &text);
