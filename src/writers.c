@@ -10,7 +10,9 @@
  * text must not depend on the C locale's decimal point (a program that calls
  * setlocale(LC_ALL, "") in a German locale would otherwise write "0,5000").
  * Buffers follow snprintf: the text is truncated and NUL-terminated when it
- * does not fit, and the length it needs is reported. */
+ * does not fit, and the length it needs is reported; a block of frames
+ * (emolip_format_frames) is written as whole frames, as many as fit, the
+ * same text as one frame at a time. */
 #include "internal.h"
 
 #include <math.h>
@@ -67,7 +69,8 @@ static void out_int(text_out *o, int64_t v)
  * in mm or any time in s, and small enough that x * 10^4 is exact in int64. */
 #define FIXED_MAX 1e14
 
-static int fixed_ok(double x) { return isfinite(x) && fabs(x) < FIXED_MAX; }
+/* false for NaN and the infinities too */
+static int fixed_ok(double x) { return fabs(x) < FIXED_MAX; }
 
 /* Ends the text: NUL-terminates (truncating if needed), reports the length
  * and says whether it fitted. */
@@ -151,11 +154,16 @@ static int csv_header(text_out *o)
  * the buffer rules (or written straight into the caller's buffer when that
  * has the room). The longest texts, without the NUL:
  * - .fap: the mask line, 68 flags, 67 blanks and LF: 136 bytes; the value
- *   line, the index (an int64 >= 0: at most 19 digits), 68 values of at most
- *   a blank and 11 characters (-2147483648) and LF: 836; 972 in all;
+ *   line, the index (an int64 >= 0: at most 19 digits), at most 66 values
+ *   (FAPs 1 and 2 are never masked) of at most a blank and 11 characters
+ *   (-2147483648), and LF: 812; 948 in all (fap_room gives the bound of a
+ *   given mask);
  * - CSV: 8 numbers below FIXED_MAX with four decimals (at most a sign, 15
  *   digits, the point and 4 decimals: 21), 7 commas and LF: 176. */
-#define FAP_FRAME_MAX 972
+#define FAP_MASK_LINE (2 * EMOLIP_NFAPS)
+#define FAP_INDEX_MAX 19
+#define FAP_VALUE_MAX 12
+#define FAP_FRAME_MAX (FAP_MASK_LINE + FAP_INDEX_MAX + (EMOLIP_NFAPS - 2) * FAP_VALUE_MAX + 1)
 #define CSV_FRAME_MAX 176
 #define FRAME_MAX FAP_FRAME_MAX
 
@@ -210,22 +218,73 @@ static char *put_digits(char *p, uint64_t v)
     return end;
 }
 
-static char *put_int(char *p, int64_t v)
+/* Most FAP values and labial parameters have one or two digits: those are
+ * written by put_short without a branch that the digits decide (a number of
+ * one digit is read from inside "0d" in digit_pairs, and a byte more is
+ * written, which the caller writes over); longer ones by put_long. */
+static char *put_short(char *p, unsigned v) /* v < 100 */
 {
-    if (v < 0) {
-        *p++ = '-';
-        return put_digits(p, (uint64_t)0 - (uint64_t)v);
-    }
-    return put_digits(p, (uint64_t)v);
+    unsigned one = v < 10;
+    memcpy(p, digit_pairs + 2 * v + one, 2);
+    return p + 2 - one;
 }
 
-static char *put_int32(char *p, int32_t v)
+static char *put_long(char *p, uint64_t v) /* v >= 100 */
 {
-    if (v < 0) {
-        *p++ = '-';
-        return put_digits(p, (uint32_t)0 - (uint32_t)v);
+    if (v < 1000) {
+        p[0] = (char)('0' + (int)(v / 100));
+        memcpy(p + 1, digit_pairs + 2 * (v % 100), 2);
+        return p + 3;
     }
-    return put_digits(p, (uint32_t)v);
+    return put_digits(p, v);
+}
+
+/* The text of a blank and a value from -99 to 99 (" -99", " 5"), made by
+ * the compiler: up to 4 characters, zeros after them, its length in the
+ * last byte. Most FAP values are in that range, and are written with a
+ * load and a store of 8 bytes and no branch that the digits decide. */
+#define SV_NEG(v) ((v) < 0)
+#define SV_ABS(v) ((v) < 0 ? -(v) : (v))
+#define SV_TWO(v) (SV_ABS(v) >= 10)
+#define SV_FIRST(v) ('0' + (SV_TWO(v) ? SV_ABS(v) / 10 : SV_ABS(v)))
+#define SV_LAST(v) ('0' + SV_ABS(v) % 10)
+#define SV(v)                                                                  \
+    {' ',                                                                      \
+     SV_NEG(v) ? '-' : SV_FIRST(v),                                            \
+     SV_NEG(v) ? SV_FIRST(v) : SV_TWO(v) ? SV_LAST(v) : 0,                    \
+     SV_NEG(v) && SV_TWO(v) ? SV_LAST(v) : 0,                                  \
+     0, 0, 0, 2 + SV_NEG(v) + SV_TWO(v)}
+#define SV10(v)                                                                \
+    SV(v), SV((v) + 1), SV((v) + 2), SV((v) + 3), SV((v) + 4), SV((v) + 5),   \
+        SV((v) + 6), SV((v) + 7), SV((v) + 8), SV((v) + 9)
+#define SMALL_VALUE_MAX 99
+static const char small_values[2 * SMALL_VALUE_MAX + 1][8] = {
+    SV10(-99), SV10(-89), SV10(-79), SV10(-69), SV10(-59), SV10(-49), SV10(-39),
+    SV10(-29), SV10(-19), SV10(-9),  SV10(1),   SV10(11),  SV10(21),  SV10(31),
+    SV10(41),  SV10(51),  SV10(61),  SV10(71),  SV10(81),  SV(91),    SV(92),
+    SV(93),    SV(94),    SV(95),    SV(96),    SV(97),    SV(98),    SV(99)};
+#undef SV10
+#undef SV
+#undef SV_LAST
+#undef SV_FIRST
+#undef SV_TWO
+#undef SV_ABS
+#undef SV_NEG
+
+/* A blank and a FAP value: at most FAP_VALUE_MAX bytes (8 are written). */
+static char *put_value(char *p, int32_t v)
+{
+    uint32_t at = (uint32_t)v + SMALL_VALUE_MAX; /* wraps below -99 */
+    if (at <= 2 * SMALL_VALUE_MAX) {
+        memcpy(p, small_values[at], 8);
+        return p + small_values[at][7];
+    }
+    p[0] = ' ';
+    if (v < 0) {
+        p[1] = '-';
+        return put_long(p + 2, (uint32_t)0 - (uint32_t)v);
+    }
+    return put_long(p + 1, (uint32_t)v);
 }
 
 /* x * 10^4 rounded half away from zero, as round() does, for |x| below
@@ -247,65 +306,164 @@ static int64_t round_scaled4(double x)
 static char *put_fixed4(char *p, double x)
 {
     int64_t v = round_scaled4(x);
-    if (v < 0) {
-        *p++ = '-';
-        v = -v;
-    }
-    p = put_digits(p, (uint64_t)v / 10000);
+    uint64_t neg = (uint64_t)v >> 63;
+    uint64_t u = ((uint64_t)v ^ (0 - neg)) + neg; /* |v|, without a branch */
+    *p = '-'; /* kept only for a negative value */
+    p += neg;
+    uint64_t whole = u / 10000;
+    unsigned d = (unsigned)(u - whole * 10000); /* the four decimals */
+    p = whole < 100 ? put_short(p, (unsigned)whole) : put_long(p, whole);
     *p++ = '.';
-    /* the four decimals, zero-padded */
-    uint64_t d = (uint64_t)v % 10000;
-    p[3] = (char)('0' + (int)(d % 10));
-    d /= 10;
-    p[2] = (char)('0' + (int)(d % 10));
-    d /= 10;
-    p[1] = (char)('0' + (int)(d % 10));
-    p[0] = (char)('0' + (int)(d / 10));
+    memcpy(p, digit_pairs + 2 * (d / 100), 2);
+    memcpy(p + 2, digit_pairs + 2 * (d % 100), 2);
     return p + 4;
+}
+
+/* What the .fap text of one frame takes from the frame before it. A mask
+ * changes only with the settings, so the frames of a block mostly share
+ * one: its mask line and the list of the FAPs it masks are made once for
+ * the run of frames that has it, and a frame with the same mask needs no
+ * check of its flags. Frame numbers mostly count up by one: the digits of
+ * the last are kept and counted up. */
+typedef struct fap_run {
+    int have_mask;               /* mask, line and set hold a checked mask */
+    uint8_t mask[EMOLIP_NFAPS];
+    char line[FAP_MASK_LINE];    /* its text, "m m ... m\n" */
+    uint8_t set[EMOLIP_NFAPS];   /* the FAPs it masks (from 0), in order */
+    int nset;
+    int64_t index;               /* the last frame number written, or -1 */
+    char digits[FAP_INDEX_MAX + 1]; /* its digits (ndigits of them) */
+    int ndigits;
+} fap_run;
+
+static void fap_run_init(fap_run *r)
+{
+    r->have_mask = 0;
+    r->nset = 0;
+    r->index = -1;
+    r->ndigits = 0;
 }
 
 /* The engine never drives FAP 1 (viseme) or FAP 2 (expression): their values
  * are not single numbers, and a player that meets them masked reads 4 and 6
- * values. A frame that masks them is refused rather than written wrong. */
-static int fap_frame_ok(const emolip_frame *f)
+ * values. A mask that has them is refused rather than written wrong. */
+static int fap_mask_ok(const uint8_t *mask)
 {
-    if (f->index < 0 || f->mask[0] || f->mask[1])
+    if (mask[0] || mask[1])
         return 0;
     /* every flag 0 or 1: no bit above the lowest in any byte, eight flags at
      * a time (68 = 8 * 8 + 4) */
     uint64_t any = 0;
     for (int i = 0; i + 8 <= EMOLIP_NFAPS; i += 8) {
         uint64_t w;
-        memcpy(&w, f->mask + i, 8);
+        memcpy(&w, mask + i, 8);
         any |= w;
     }
     for (int i = EMOLIP_NFAPS / 8 * 8; i < EMOLIP_NFAPS; i++)
-        any |= f->mask[i];
+        any |= mask[i];
     return (any & ~UINT64_C(0x0101010101010101)) == 0;
 }
 
-/* The mask line and the value line at p (FAP_FRAME_MAX bytes); returns the
- * length. */
-static size_t fap_frame_text(char *p0, const emolip_frame *f)
+static int same_mask(const uint8_t *a, const uint8_t *b)
 {
-    /* "m m m m " for each four flags (0 or 1: fap_frame_ok checked), from
-     * a table of the sixteen such texts (68 = 17 * 4) */
+    uint64_t diff = 0;
+    for (int i = 0; i + 8 <= EMOLIP_NFAPS; i += 8) {
+        uint64_t x, y;
+        memcpy(&x, a + i, 8);
+        memcpy(&y, b + i, 8);
+        diff |= x ^ y;
+    }
+    for (int i = EMOLIP_NFAPS / 8 * 8; i < EMOLIP_NFAPS; i++)
+        diff |= (uint64_t)(a[i] ^ b[i]);
+    return diff == 0;
+}
+
+/* Takes a checked mask: its line and its list of masked FAPs, four flags
+ * at a time (68 = 17 * 4). */
+static void fap_run_mask(fap_run *r, const uint8_t *mask)
+{
+    /* for the sixteen patterns of four flags (0 or 1): their text
+     * "m m m m ", which of the four are set, and how many */
     static const char four[16][8] = {
         "0 0 0 0 ", "1 0 0 0 ", "0 1 0 0 ", "1 1 0 0 ", "0 0 1 0 ", "1 0 1 0 ",
         "0 1 1 0 ", "1 1 1 0 ", "0 0 0 1 ", "1 0 0 1 ", "0 1 0 1 ", "1 1 0 1 ",
         "0 0 1 1 ", "1 0 1 1 ", "0 1 1 1 ", "1 1 1 1 "};
-    char *p = p0;
-    const uint8_t *m = f->mask;
-    for (int i = 0; i < EMOLIP_NFAPS; i += 4, p += 8)
-        memcpy(p, four[m[i] | m[i + 1] << 1 | m[i + 2] << 2 | m[i + 3] << 3], 8);
-    p[-1] = '\n'; /* the last blank */
-    p = put_int(p, f->index);
-    for (int i = 0; i < EMOLIP_NFAPS; i++) {
-        if (f->mask[i]) {
-            *p++ = ' ';
-            p = put_int32(p, f->fap[i]);
-        }
+    static const uint8_t which[16][4] = {
+        {0}, {0}, {1}, {0, 1}, {2}, {0, 2}, {1, 2}, {0, 1, 2}, {3}, {0, 3}, {1, 3},
+        {0, 1, 3}, {2, 3}, {0, 2, 3}, {1, 2, 3}, {0, 1, 2, 3}};
+    static const uint8_t count[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+    memcpy(r->mask, mask, EMOLIP_NFAPS);
+    int n = 0;
+    for (int i = 0; i < EMOLIP_NFAPS; i += 4) {
+        unsigned b = (unsigned)(mask[i] | mask[i + 1] << 1 | mask[i + 2] << 2 |
+                                mask[i + 3] << 3);
+        memcpy(r->line + 2 * i, four[b], 8);
+        /* the four places plus i, a byte each (no carry: below 256); those
+         * past count[b] are overwritten by the next, or lie past nset. n <= i,
+         * so the four bytes stay inside set. */
+        uint32_t at;
+        memcpy(&at, which[b], 4);
+        at += UINT32_C(0x01010101) * (uint32_t)i;
+        memcpy(r->set + n, &at, 4);
+        n += count[b];
     }
+    r->line[FAP_MASK_LINE - 1] = '\n'; /* the last blank */
+    r->nset = n;
+    r->have_mask = 1;
+}
+
+/* Whether a frame can be written as .fap, its mask taken into the run:
+ * checked only when it differs from the last. */
+static int fap_run_ok(fap_run *r, const emolip_frame *f)
+{
+    if (f->index < 0)
+        return 0;
+    if (r->have_mask && same_mask(f->mask, r->mask))
+        return 1;
+    if (!fap_mask_ok(f->mask))
+        return 0;
+    fap_run_mask(r, f->mask);
+    return 1;
+}
+
+/* The room the text of a frame under the run's mask may take. */
+static size_t fap_room(const fap_run *r)
+{
+    return FAP_MASK_LINE + FAP_INDEX_MAX + (size_t)r->nset * FAP_VALUE_MAX + 1;
+}
+
+/* The frame number's digits at p: the last one's counted up when it is the
+ * next (FAP_INDEX_MAX + 1 bytes are written; the digits are the first). */
+static char *put_index(fap_run *r, char *p, int64_t index)
+{
+    if (r->index >= 0 && index - 1 == r->index) {
+        int i = r->ndigits - 1;
+        while (i >= 0 && r->digits[i] == '9')
+            r->digits[i--] = '0';
+        if (i >= 0) {
+            r->digits[i]++;
+        } else { /* 99 + 1: one digit more (never past 19: INT64_MAX has 19) */
+            memmove(r->digits + 1, r->digits, (size_t)r->ndigits);
+            r->digits[0] = '1';
+            r->ndigits++;
+        }
+    } else if (index != r->index) {
+        r->ndigits = (int)(put_digits(r->digits, (uint64_t)index) - r->digits);
+    }
+    r->index = index;
+    memcpy(p, r->digits, sizeof r->digits);
+    return p + r->ndigits;
+}
+
+/* The mask line and the value line of a frame that fap_run_ok took, at p
+ * (fap_room(r) bytes); returns the length. */
+static size_t fap_frame_text(fap_run *r, char *p0, const emolip_frame *f)
+{
+    memcpy(p0, r->line, FAP_MASK_LINE);
+    char *p = put_index(r, p0 + FAP_MASK_LINE, f->index);
+    const uint8_t *set = r->set;
+    for (int k = 0, n = r->nset; k < n; k++)
+        p = put_value(p, f->fap[set[k]]);
     *p++ = '\n';
     return (size_t)(p - p0);
 }
@@ -330,6 +488,27 @@ static size_t csv_frame_text(char *p0, const emolip_frame *f)
     }
     *p++ = '\n';
     return (size_t)(p - p0);
+}
+
+/* Checks a frame for its format (fap: run is the .fap state) and says the
+ * room its text may take, or returns the status that refuses it. */
+static int frame_check(int fap, fap_run *run, const emolip_frame *f, size_t *room)
+{
+    if (fap) {
+        if (!fap_run_ok(run, f))
+            return EMOLIP_ERR_ARG;
+        *room = fap_room(run);
+    } else {
+        if (!csv_frame_ok(f))
+            return EMOLIP_ERR_RANGE;
+        *room = CSV_FRAME_MAX;
+    }
+    return EMOLIP_OK;
+}
+
+static size_t frame_text(int fap, fap_run *run, char *p, const emolip_frame *f)
+{
+    return fap ? fap_frame_text(run, p, f) : csv_frame_text(p, f);
 }
 
 /* ---- public entry points ---- */
@@ -365,13 +544,16 @@ int emolip_format_frame(int format, const emolip_frame *frame, char *buf,
     int fap = format == EMOLIP_FORMAT_FAP;
     if (!fap && format != EMOLIP_FORMAT_CSV)
         return reject(buf, cap, len, EMOLIP_ERR_ARG);
-    if (fap ? !fap_frame_ok(frame) : !csv_frame_ok(frame))
-        return reject(buf, cap, len, fap ? EMOLIP_ERR_ARG : EMOLIP_ERR_RANGE);
+    fap_run run;
+    fap_run_init(&run);
+    size_t max = 0;
+    int st = frame_check(fap, &run, frame, &max);
+    if (st != EMOLIP_OK)
+        return reject(buf, cap, len, st);
 
     char room[FRAME_MAX + 1];
-    size_t max = fap ? FAP_FRAME_MAX : CSV_FRAME_MAX;
     char *dst = cap > max ? buf : room; /* the caller's, when it surely fits */
-    size_t n = fap ? fap_frame_text(dst, frame) : csv_frame_text(dst, frame);
+    size_t n = frame_text(fap, &run, dst, frame);
     if (len)
         *len = n;
     if (dst == buf) {
@@ -385,4 +567,49 @@ int emolip_format_frame(int format, const emolip_frame *frame, char *buf,
     memcpy(buf, room, keep);
     buf[keep] = '\0';
     return n < cap ? EMOLIP_OK : EMOLIP_ERR_BUFFER;
+}
+
+int emolip_format_frames(int format, const emolip_frame *frames, size_t n,
+                         char *buf, size_t cap, size_t *len, size_t *done)
+{
+    if (done)
+        *done = 0;
+    if ((!frames && n > 0) || !buffer_ok(buf, cap))
+        return reject(buf, cap, len, EMOLIP_ERR_ARG);
+    int fap = format == EMOLIP_FORMAT_FAP;
+    if (!fap && format != EMOLIP_FORMAT_CSV)
+        return reject(buf, cap, len, EMOLIP_ERR_ARG);
+
+    fap_run run;
+    fap_run_init(&run);
+    char room[FRAME_MAX + 1];
+    size_t at = 0, i = 0; /* at < cap, but for cap == 0 */
+    int st = EMOLIP_OK;
+    for (; i < n; i++) {
+        const emolip_frame *f = &frames[i];
+        size_t max = 0;
+        st = frame_check(fap, &run, f, &max);
+        if (st != EMOLIP_OK)
+            break;
+        if (cap - at > max) { /* surely fits, with its NUL */
+            at += frame_text(fap, &run, buf + at, f);
+            continue;
+        }
+        size_t k = frame_text(fap, &run, room, f);
+        if (k >= cap - at) { /* whole frames only */
+            st = EMOLIP_ERR_BUFFER;
+            break;
+        }
+        memcpy(buf + at, room, k);
+        at += k;
+    }
+    if (cap > 0)
+        buf[at] = '\0';
+    else if (st == EMOLIP_OK)
+        st = EMOLIP_ERR_BUFFER; /* not even the NUL fits */
+    if (len)
+        *len = at;
+    if (done)
+        *done = i;
+    return st;
 }

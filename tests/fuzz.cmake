@@ -15,7 +15,7 @@
 #                        them in build-fuzz/; tests/fuzz/run.sh runs them.
 #
 # Targets: db (emolip_db_load_mem), lang (emolip_lang_load_mem), emotion
-# (emolip_emotion_load_mem), writer (emolip_format_header/_frame), session
+# (emolip_emotion_load_mem), writer (emolip_format_header/_frame/_frames), session
 # (the session state machine), readers (emolip_phonemes_read: every phoneme format), rig
 # (emolip_rig_load_mem, a rig's weights and cues).
 

@@ -1,6 +1,6 @@
 /* fuzz_writer.c: the .fap and CSV writers' input (emolip_format_header,
- * emolip_format_frame) with arbitrary frames, names, frame rates, frame
- * counts and buffer sizes.
+ * emolip_format_frame, emolip_format_frames) with arbitrary frames, names,
+ * frame rates, frame counts and buffer sizes.
  *
  * Input layout: a format byte, a buffer-size byte pair, an fps int32, an
  * nframes int64, a name length byte, the name, then the bytes of a frame
@@ -8,7 +8,9 @@
  * (ASan sees an exactly sized heap buffer), the text is NUL-terminated when
  * cap > 0, *len is the length the whole text needs, the same call with a
  * big enough buffer gives the same text, and what is written is plain
- * ASCII of the format's alphabet. */
+ * ASCII of the format's alphabet; a block of the frame three times (its
+ * number counting up) gives the text of the three single calls, as many
+ * whole frames as fit in cap. */
 #include "fuzz_common.h"
 
 typedef struct input {
@@ -89,6 +91,44 @@ static void check_call(int header, int format, const char *name, int fps,
     free(small);
 }
 
+/* The frame three times in one emolip_format_frames call, against the
+ * single calls: the same text, whole frames only, the same status. */
+static void check_block(int format, const emolip_frame *f, size_t cap)
+{
+    emolip_frame b[3] = {*f, *f, *f};
+    if (f->index >= 0 && f->index < INT64_MAX - 2) {
+        b[1].index += 1;
+        b[2].index += 2;
+    }
+    char want[3 * 1024];
+    size_t ends[3], n = 0, good = 0;
+    int single = EMOLIP_OK;
+    for (int i = 0; i < 3 && single == EMOLIP_OK; i++) {
+        size_t k = 0;
+        single = emolip_format_frame(format, &b[i], want + n, sizeof want - n, &k);
+        if (single == EMOLIP_OK) {
+            n += k;
+            ends[good++] = n;
+        }
+    }
+    size_t fits = 0; /* whole frames and the NUL */
+    while (fits < good && ends[fits] < cap)
+        fits++;
+    int expect = fits < good ? EMOLIP_ERR_BUFFER
+                 : good < 3  ? single
+                 : cap > 0   ? EMOLIP_OK
+                             : EMOLIP_ERR_BUFFER;
+    char *buf = cap ? malloc(cap) : NULL;
+    if (cap && !buf)
+        return;
+    size_t len = 7, done = 7;
+    int rc = emolip_format_frames(format, b, 3, buf, cap, &len, &done);
+    FUZZ_CHECK(rc == expect && done == fits && len == (fits ? ends[fits - 1] : 0));
+    if (cap > 0)
+        FUZZ_CHECK(memcmp(buf, want, len) == 0 && buf[len] == '\0');
+    free(buf);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     input in = {data, size};
@@ -117,6 +157,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         cap = 4096 + cap16; /* room for any frame */
     check_call(1, format, (sel & 0x40) ? NULL : name, fps, nframes, &f, cap);
     check_call(0, format, name, fps, nframes, &f, cap);
+    check_block(format, &f, cap);
 
     /* NULL arguments are refused, never dereferenced */
     size_t len = 7;
@@ -125,5 +166,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     FUZZ_CHECK(emolip_format_frame(format, &f, NULL, 16, NULL) == EMOLIP_ERR_ARG);
     FUZZ_CHECK(emolip_format_header(format, name, fps, nframes, NULL, 16, NULL) ==
                EMOLIP_ERR_ARG);
+    size_t done = 7;
+    FUZZ_CHECK(emolip_format_frames(format, NULL, 1, NULL, 0, &len, &done) ==
+                   EMOLIP_ERR_ARG && len == 0 && done == 0);
+    FUZZ_CHECK(emolip_format_frames(format, &f, 1, NULL, 16, NULL, NULL) == EMOLIP_ERR_ARG);
     return 0;
 }

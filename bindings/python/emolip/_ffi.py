@@ -1089,6 +1089,8 @@ FUNCTIONS = {
     "emolip_format_header": (ctypes.c_int, [ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_int64, ctypes.c_char_p, ctypes.c_size_t, ctypes.POINTER(ctypes.c_size_t)]),
     # int emolip_format_frame(int format, const emolip_frame *frame, char *buf, size_t cap, size_t *len)
     "emolip_format_frame": (ctypes.c_int, [ctypes.c_int, ctypes.POINTER(emolip_frame), ctypes.c_char_p, ctypes.c_size_t, ctypes.POINTER(ctypes.c_size_t)]),
+    # int emolip_format_frames(int format, const emolip_frame *frames, size_t n, char *buf, size_t cap, size_t *len, size_t *done)
+    "emolip_format_frames": (ctypes.c_int, [ctypes.c_int, ctypes.POINTER(emolip_frame), ctypes.c_size_t, ctypes.c_char_p, ctypes.c_size_t, ctypes.POINTER(ctypes.c_size_t), ctypes.POINTER(ctypes.c_size_t)]),
     # int emolip_rig_load(emolip_rig **out, const char *path, char *err, size_t errcap)
     "emolip_rig_load": (ctypes.c_int, [ctypes.POINTER(ctypes.POINTER(emolip_rig)), ctypes.c_char_p, ctypes.c_char_p, ctypes.c_size_t]),
     # int emolip_rig_load_mem(emolip_rig **out, const char *data, size_t len, const char *source_name, char *err, size_t errcap)
