@@ -1,11 +1,11 @@
 /* output.c: the output files of say and synth.
  *
- *   fap      ASCII MPEG-4 .fap 2.1 through emolip_format_header/frame. The
+ *   fap      ASCII MPEG-4 .fap 2.1 through emolip_format_header/frames. The
  *            header holds the number of frames, which a stream only knows
  *            at its end: frames go to a temporary file first, so the count
  *            is exact even when the output is a pipe.
- *   csv      the labial parameters through emolip_format_header/frame,
- *            written as the frames come.
+ *   csv      the labial parameters through emolip_format_header/frames,
+ *            written as the blocks of frames come.
  *   json     one object: settings, "frames" (FAPs and labial parameters),
  *            "phonemes" (visemes, contexts, k, final targets, the emotion
  *            and qualifiers given, the blend used inside a transition).
@@ -114,26 +114,27 @@ static int put_buf(cli_output *out, FILE *f, cli_buf *b)
     return rc;
 }
 
-/* Formats with the library writer, growing the buffer if a frame ever needs
- * more than the usual few hundred bytes. */
-static int put_formatted(cli_output *out, FILE *f, int format,
-                         const emolip_frame *frame)
+/* Formats a block of frames with the library writer and writes the text:
+ * one write a block (of the frames that fit in the buffer), not one a
+ * frame. */
+static int put_frames(cli_output *out, FILE *f, int format,
+                      const emolip_frame *frames, size_t n)
 {
-    char stack[2048];
-    char *buf = stack;
-    size_t len = 0;
-    int st = emolip_format_frame(format, frame, buf, sizeof stack, &len);
-    if (st == EMOLIP_ERR_BUFFER) {
-        buf = cli_xrealloc(NULL, len + 1);
-        st = emolip_format_frame(format, frame, buf, len + 1, &len);
+    char text[32768]; /* far more than a frame's text, which is below 1 KiB */
+    while (n > 0) {
+        size_t len = 0, done = 0;
+        int st = emolip_format_frames(format, frames, n, text, sizeof text, &len,
+                                      &done);
+        int rc = put(out, f, text, len);
+        if (rc != CLI_EXIT_OK)
+            return rc;
+        if (st != EMOLIP_OK && (st != EMOLIP_ERR_BUFFER || done == 0))
+            return cli_error(CLI_EXIT_FAIL, "frame %lld: %s",
+                             (long long)frames[done].index, emolip_status_str(st));
+        frames += done;
+        n -= done;
     }
-    int rc = st == EMOLIP_OK
-                 ? put(out, f, buf, len)
-                 : cli_error(CLI_EXIT_FAIL, "frame %lld: %s",
-                             (long long)frame->index, emolip_status_str(st));
-    if (buf != stack)
-        free(buf);
-    return rc;
+    return CLI_EXIT_OK;
 }
 
 static const char *kind_name(int kind)
@@ -166,18 +167,15 @@ static const char *viseme_name(const cli_output *out, int v)
 
 static int fap_frames(cli_output *out, const emolip_frame *f, size_t n)
 {
-    for (size_t i = 0; i < n; i++) {
-        if (f[i].index != out->nframes)
+    for (size_t i = 0; i < n; i++)
+        if (f[i].index != out->nframes + (int64_t)i)
             return cli_error(CLI_EXIT_FAIL, "internal error: frame %lld "
                              "arrived as frame %lld", (long long)f[i].index,
-                             (long long)out->nframes);
-        int rc = put_formatted(out, out->direct ? out->out : out->tmp, EMOLIP_FORMAT_FAP,
-                               &f[i]);
-        if (rc != CLI_EXIT_OK)
-            return rc;
-        out->nframes++;
-    }
-    return CLI_EXIT_OK;
+                             (long long)(out->nframes + (int64_t)i));
+    int rc = put_frames(out, out->direct ? out->out : out->tmp, EMOLIP_FORMAT_FAP, f, n);
+    if (rc == CLI_EXIT_OK)
+        out->nframes += (int64_t)n;
+    return rc;
 }
 
 static int copy_file(cli_output *out, FILE *from)
@@ -282,13 +280,10 @@ static int csv_begin(cli_output *out)
 
 static int csv_frames(cli_output *out, const emolip_frame *f, size_t n)
 {
-    for (size_t i = 0; i < n; i++) {
-        int rc = put_formatted(out, out->out, EMOLIP_FORMAT_CSV, &f[i]);
-        if (rc != CLI_EXIT_OK)
-            return rc;
-        out->nframes++;
-    }
-    return CLI_EXIT_OK;
+    int rc = put_frames(out, out->out, EMOLIP_FORMAT_CSV, f, n);
+    if (rc == CLI_EXIT_OK)
+        out->nframes += (int64_t)n;
+    return rc;
 }
 
 /* ---- json ---- */
