@@ -801,14 +801,32 @@ def _format(fn, *args):
     return buf.value.decode("utf-8")
 
 
+def _format_frames(fmt, frames):
+    """The text of frames (emolip_format_frames): packed into C once, then
+    as many whole frames a call as fill the buffer, not one call a frame."""
+    L = lib()
+    frames = list(frames)
+    c = frames_to_c(frames)
+    size = ctypes.sizeof(_ffi.emolip_frame)
+    buf = ctypes.create_string_buffer(1 << 16)
+    length, done = ctypes.c_size_t(), ctypes.c_size_t()
+    parts, at = [], 0
+    while at < len(frames):
+        block = ctypes.cast(ctypes.addressof(c) + at * size, ctypes.POINTER(_ffi.emolip_frame))
+        status = L.emolip_format_frames(fmt, block, len(frames) - at, buf, len(buf),
+                                        ctypes.byref(length), ctypes.byref(done))
+        parts.append(ctypes.string_at(buf, length.value).decode("ascii"))
+        at += done.value
+        if status < 0 and not (status == _ffi.EMOLIP_ERR_BUFFER and done.value > 0):
+            raise EmolipError(status, "frame %d: %s" % (frames[at].index, status_text(status)))
+    return "".join(parts)
+
+
 def format_csv(frames):
     """Frames as the library's CSV text: header time,ULH,LLH,JAW,LW,UP,LP,LC."""
     L = lib()
-    parts = [_format(L.emolip_format_header, _ffi.EMOLIP_FORMAT_CSV, None, 0, 0)]
-    for f in frames:
-        parts.append(_format(L.emolip_format_frame, _ffi.EMOLIP_FORMAT_CSV,
-                             ctypes.byref(f._to_c())))
-    return "".join(parts)
+    head = _format(L.emolip_format_header, _ffi.EMOLIP_FORMAT_CSV, None, 0, 0)
+    return head + _format_frames(_ffi.EMOLIP_FORMAT_CSV, frames)
 
 
 def format_fap(frames, name="emolip", fps=None):
@@ -827,10 +845,7 @@ def format_fap(frames, name="emolip", fps=None):
     if abs(float(fps) - whole) > 1e-6 * max(1.0, whole):
         raise EmolipError(Status.ERR_ARG, "a .fap file needs a whole frame rate, not %g fps "
                           "(make the frames at a whole rate)" % float(fps))
-    parts = [_format(L.emolip_format_header, _ffi.EMOLIP_FORMAT_FAP, encode(name, "name"),
-                     whole, len(frames))]
-    for f in frames:
-        parts.append(_format(L.emolip_format_frame, _ffi.EMOLIP_FORMAT_FAP,
-                             ctypes.byref(f._to_c())))
-    return "".join(parts)
+    head = _format(L.emolip_format_header, _ffi.EMOLIP_FORMAT_FAP, encode(name, "name"),
+                   whole, len(frames))
+    return head + _format_frames(_ffi.EMOLIP_FORMAT_FAP, frames)
 

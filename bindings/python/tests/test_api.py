@@ -337,6 +337,43 @@ class SessionTest(unittest.TestCase):
         self.assertEqual(fap[0].split()[:2], ["2.1", "mamma"])
         self.assertEqual(len(fap), 1 + 2 * len(frames))
 
+    def test_writers_in_blocks_match_one_frame_at_a_time(self):
+        # to_fap and to_csv format blocks (emolip_format_frames); the text is
+        # that of emolip_format_frame frame by frame, past one buffer (64 KiB)
+        import ctypes
+        from emolip import _ffi
+        from emolip._support import lib
+        frames = emolip.synthesize(durations(MAMMA))
+        many = emolip.FrameList(list(frames) * 12, fps=frames.fps)
+        L = lib()
+
+        def one_by_one(fmt):
+            buf, n, out = ctypes.create_string_buffer(4096), ctypes.c_size_t(), []
+            for f in many:
+                self.assertEqual(L.emolip_format_frame(fmt, ctypes.byref(f._to_c()), buf,
+                                                       len(buf), ctypes.byref(n)), 0)
+                out.append(buf.value.decode("ascii"))
+            return "".join(out)
+
+        fap = many.to_fap("mamma", 25)
+        self.assertGreater(len(fap), 1 << 16)
+        self.assertEqual(fap.split("\n", 1)[1], one_by_one(_ffi.EMOLIP_FORMAT_FAP))
+        csv = many.to_csv()
+        self.assertEqual(csv.split("\n", 1)[1], one_by_one(_ffi.EMOLIP_FORMAT_CSV))
+        self.assertEqual(emolip.format_csv([]), "time,ULH,LLH,JAW,LW,UP,LP,LC\n")
+        # a refused frame names its index, as the CLI does
+        bad = list(frames)
+        bad[7] = bad[7]._replace(mask=(1,) + tuple(bad[7].mask[1:]))
+        with self.assertRaises(emolip.EmolipError) as e:
+            emolip.format_fap(bad, "mamma", 25)
+        self.assertEqual(e.exception.status, emolip.Status.ERR_ARG)
+        self.assertIn("frame 7:", str(e.exception))
+        nan = list(frames)
+        nan[3] = nan[3]._replace(time=float("nan"))
+        with self.assertRaises(emolip.EmolipError) as e:
+            emolip.format_csv(nan)
+        self.assertEqual(e.exception.status, emolip.Status.ERR_RANGE)
+
     def test_fap_header_takes_the_frames_rate(self):
         for fps in (25, 30, 50, 60):
             frames = emolip.synthesize(durations(MAMMA), fps=fps)

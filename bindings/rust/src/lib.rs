@@ -36,8 +36,9 @@
 //! `Send + Sync`: load them once and share them between sessions and
 //! threads. A [`Rig`] retargets frames to another face rig's controls (ARKit
 //! blend shapes, viseme weights) into a caller's slice, and a [`Cues`]
-//! tracker turns them into mouth cues (Rhubarb shapes, viseme ids). A
-//! session borrows its database and language table, so they outlive it by
+//! tracker turns them into mouth cues (Rhubarb shapes, viseme ids);
+//! [`format_fap`] and [`format_csv`] write frames as the library's .fap and
+//! CSV text (Python `format_fap`, `format_csv`). A session borrows its database and language table, so they outlive it by
 //! construction. No callback is ever passed to C, so no panic can cross the
 //! C boundary; every failure is an [`Error`] with the library's status and
 //! message.
@@ -64,6 +65,7 @@ mod measure;
 mod readers;
 mod rig;
 mod session;
+mod writers;
 
 #[allow(deprecated)]
 pub use data::data_dirs;
@@ -79,6 +81,7 @@ pub use measure::{
 pub use readers::{phoneme_formats, sniff_phonemes, Phonemes, ReadOptions, ReadPhoneme};
 pub use rig::{Cue, Cues, Rig, RigKind};
 pub use session::{Frame, Frames, Param, ParamInfo, PhonemeInfo, PhonemeSettings, Session, Span};
+pub use writers::{format_csv, format_fap};
 
 /// The number of labial parameters.
 pub const NLIPS: usize = ffi::EMOLIP_NLIPS as usize;

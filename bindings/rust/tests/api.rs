@@ -453,3 +453,63 @@ fn a_language_chooses_the_table_of_its_phone_set() {
     assert_eq!(ipa.matches("t\u{2b0}").as_deref(), Some("t"));
     assert_eq!(ipa.matches("\u{1c3}"), None); // a click: not English
 }
+
+/// One frame's text as emolip_format_frame writes it.
+fn frame_text(format: i32, frame: &Frame) -> String {
+    let mut buf = vec![0u8; 4096];
+    let mut len = 0usize;
+    // SAFETY: a frame and a buffer of buf.len() bytes, borrowed for the call.
+    let status = unsafe {
+        ffi::emolip_format_frame(
+            format,
+            frame.as_raw(),
+            buf.as_mut_ptr().cast(),
+            buf.len(),
+            &mut len,
+        )
+    };
+    assert_eq!(status, 0);
+    String::from_utf8(buf[..len].to_vec()).unwrap()
+}
+
+#[test]
+fn writers_give_the_text_of_one_frame_at_a_time() {
+    let (db, it) = data();
+    let mut s = Session::new(&db, &it).unwrap();
+    let frames = s.synthesize(&durations(&MOSTRA)).unwrap();
+    // past the binding's buffer (64 KiB): more than one call
+    let many: Vec<Frame> = (0..12).flat_map(|_| frames.iter().copied()).collect();
+    let fap = emolip::format_fap(&many, "mostra", 25).unwrap();
+    assert!(fap.len() > 1 << 16);
+    let (head, body) = fap.split_once('\n').unwrap();
+    assert_eq!(head, format!("2.1 mostra 25 {}", many.len()));
+    let one: String = many.iter().map(|f| frame_text(ffi::EMOLIP_FORMAT_FAP, f)).collect();
+    assert_eq!(body, one);
+    let csv = emolip::format_csv(&many).unwrap();
+    let (head, body) = csv.split_once('\n').unwrap();
+    assert_eq!(head, "time,ULH,LLH,JAW,LW,UP,LP,LC");
+    let one: String = many.iter().map(|f| frame_text(ffi::EMOLIP_FORMAT_CSV, f)).collect();
+    assert_eq!(body, one);
+    assert_eq!(emolip::format_csv(&[]).unwrap(), "time,ULH,LLH,JAW,LW,UP,LP,LC\n");
+
+    // a frame the format cannot hold: an error naming its index
+    let mut raw = *frames[5].as_raw();
+    raw.mask[0] = 1; // FAP 1, visemes
+    // SAFETY: Frame is repr(transparent) over emolip_frame.
+    let bad: Frame = unsafe { std::mem::transmute(raw) };
+    let mut block = frames.clone();
+    block[5] = bad;
+    let e = emolip::format_fap(&block, "mostra", 25).unwrap_err();
+    assert_eq!(e.kind(), ErrorKind::InvalidArgument);
+    assert!(e.message().starts_with("frame 5:"), "{}", e.message());
+    raw = *frames[2].as_raw();
+    raw.time = f64::NAN;
+    // SAFETY: as above.
+    block[2] = unsafe { std::mem::transmute(raw) };
+    let e = emolip::format_csv(&block).unwrap_err();
+    assert_eq!(e.kind(), ErrorKind::Range);
+    let e = emolip::format_fap(&frames, "two words", 25).unwrap_err();
+    assert_eq!(e.kind(), ErrorKind::InvalidArgument);
+    let e = emolip::format_fap(&frames, "mostra", 0).unwrap_err();
+    assert_eq!(e.kind(), ErrorKind::Range);
+}
