@@ -7,8 +7,10 @@
  *               repeated to --hours of speech, at 25 and 100 fps: frames in
  *               memory, .fap text, .fap file, CSV text, CSV file, the ARKit
  *               blend-shape weights of the frames (data/rigs/arkit.rig) in
- *               memory, and frames in memory with the emotion changing in the
- *               middle of every sentence;
+ *               memory, frames in memory with the emotion changing in the
+ *               middle of every sentence, and .fap and CSV text in memory
+ *               formatted a block of frames a call (emolip_format_frames;
+ *               the text and its hash are those of the rows a frame a call);
  *   streaming   one phoneme pushed at a time: how far the released frames
  *               lag behind the last pushed phoneme (phonemes, ms of speech)
  *               and the CPU time per push;
@@ -327,7 +329,8 @@ static void usage(FILE *f)
             "a profiler\n"
             "                  (valgrind --tool=callgrind); KEY is frames, fap-text, "
             "fap-file,\n"
-            "                  csv-text, csv-file, changes or arkit\n"
+            "                  csv-text, csv-file, changes, arkit, fap-block or "
+            "csv-block\n"
             "  --fps N         the frame rate of the --only run (default 25)\n",
             EMOLIP_BENCH_DATADIR);
 }
@@ -493,7 +496,7 @@ static void free_corpus(void)
 
 typedef enum sink_kind {
     SINK_FRAMES = 0, /* frames pulled into memory and touched */
-    SINK_FAP = 1,    /* .fap text (emolip_format_header/frame) */
+    SINK_FAP = 1,    /* .fap text (emolip_format_header/frame, or _frames) */
     SINK_CSV = 2,    /* CSV text */
     SINK_ARKIT = 3   /* ARKit weights of the frames (emolip_rig_apply_n) */
 } sink_kind;
@@ -513,6 +516,7 @@ typedef struct sink {
     size_t len[NLANGS];
     uint64_t bytes;      /* text produced */
     uint64_t touch;      /* a value read from each frame */
+    int block;           /* text: a block of frames a call (emolip_format_frames) */
     int checksum;
     uint64_t hash;       /* FNV-1a of every frame (frames), of the weights
                             (ARKit) or of the text */
@@ -591,6 +595,19 @@ static void sink_frames(sink *k, int l, const emolip_frame *f, size_t n)
         return;
     }
     int fmt = k->kind == SINK_FAP ? EMOLIP_FORMAT_FAP : EMOLIP_FORMAT_CSV;
+    while (k->block && n > 0) { /* as many whole frames as the chunk holds */
+        size_t cap, len = 0, done = 0;
+        char *p = text_room(k, l, &cap);
+        int rc = emolip_format_frames(fmt, f, n, p, cap, &len, &done);
+        if (rc != EMOLIP_OK && (rc != EMOLIP_ERR_BUFFER || done == 0))
+            die("emolip_format_frames: %s", emolip_status_str(rc));
+        if (k->checksum)
+            hash_bytes(&k->hash, p, len);
+        k->len[l] += len;
+        k->bytes += len;
+        f += done;
+        n -= done;
+    }
     for (size_t i = 0; i < n; i++) {
         size_t cap, len = 0;
         char *p = text_room(k, l, &cap);
@@ -865,17 +882,20 @@ typedef struct mode {
     int to_file;
     const char *ext;
     int changes; /* the emotion changes in the middle of every sentence */
+    int block;   /* text: a block of frames a call (emolip_format_frames) */
 } mode;
 
 static const mode modes[] = {
-    {"frames", "frames in memory", SINK_FRAMES, 0, NULL, 0},
-    {"fap-text", ".fap text in memory", SINK_FAP, 0, NULL, 0},
-    {"fap-file", ".fap file", SINK_FAP, 1, "fap", 0},
-    {"csv-text", "CSV text in memory", SINK_CSV, 0, NULL, 0},
-    {"csv-file", "CSV file", SINK_CSV, 1, "csv", 0},
+    {"frames", "frames in memory", SINK_FRAMES, 0, NULL, 0, 0},
+    {"fap-text", ".fap text in memory", SINK_FAP, 0, NULL, 0, 0},
+    {"fap-file", ".fap file", SINK_FAP, 1, "fap", 0, 0},
+    {"csv-text", "CSV text in memory", SINK_CSV, 0, NULL, 0, 0},
+    {"csv-file", "CSV file", SINK_CSV, 1, "csv", 0, 0},
     {"changes", "frames in memory, emotion changing in every sentence", SINK_FRAMES, 0,
-     NULL, 1},
-    {"arkit", "ARKit weights in memory", SINK_ARKIT, 0, NULL, 0},
+     NULL, 1, 0},
+    {"arkit", "ARKit weights in memory", SINK_ARKIT, 0, NULL, 0, 0},
+    {"fap-block", ".fap text in memory, a block a call", SINK_FAP, 0, NULL, 0, 1},
+    {"csv-block", "CSV text in memory, a block a call", SINK_CSV, 0, NULL, 0, 1},
 };
 #define MODE_CHANGES 5
 #define MODE_ARKIT 6
@@ -906,7 +926,8 @@ static stream_result run_mode(const emolip_db *db, emolip_lang *const lang[NLANG
                               const options *o, int checksum, uint64_t *bytes,
                               uint64_t *hash)
 {
-    sink k = {.kind = m->kind, .checksum = checksum, .hash = 1469598103934665603ull};
+    sink k = {.kind = m->kind, .block = m->block, .checksum = checksum,
+              .hash = 1469598103934665603ull};
     if (m->kind == SINK_ARKIT)
         k.weights = xmalloc(PULL_BLOCK * (size_t)emolip_rig_control_count(arkit_rig) *
                             sizeof *k.weights);
