@@ -1138,17 +1138,18 @@ EMOLIP_API int emolip_format_frame(int format, const emolip_frame *frame,
 /* Writes frames[0 .. n-1] (borrowed for the call; may be NULL when n is 0)
  * as emolip_format_frame writes each, one after another, into buf (cap
  * bytes): as many whole frames as fit, never part of one, NUL-terminated
- * when cap > 0. The text is the same, byte for byte, as that of the calls
- * one frame at a time; a block costs less (the mask line is made once for
- * a run of frames with the same mask). *len (may be NULL) is the length of
- * the text written, without its NUL; *done (may be NULL) the number of
- * frames it holds. Returns OK when all n are written (ERR_BUFFER for cap 0:
- * not even the NUL fits); ERR_BUFFER when frames[*done] did not fit (write
- * the text out and call again from there; emolip_format_frame with cap 0
- * tells the length that frame needs); ERR_ARG or ERR_RANGE, as
- * emolip_format_frame, when frames[*done] is refused, the frames before it
- * written. A NULL buf with cap > 0, NULL frames with n > 0 or an unknown
- * format is ERR_ARG with nothing written. Any thread. */
+ * when cap > 0 (bytes of buf past the NUL may be written too). The text is
+ * the same, byte for byte, as that of the calls one frame at a time; a
+ * block costs less (the mask line is made once for a run of frames with
+ * the same mask). *len (may be NULL) is the length of the text written,
+ * without its NUL; *done (may be NULL) the number of frames it holds.
+ * Returns OK when all n are written (ERR_BUFFER for cap 0: not even the
+ * NUL fits); ERR_BUFFER when frames[*done] did not fit (write the text out
+ * and call again from there; emolip_format_frame with cap 0 tells the
+ * length that frame needs); ERR_ARG or ERR_RANGE, as emolip_format_frame,
+ * when frames[*done] is refused, the frames before it written. A NULL buf
+ * with cap > 0, NULL frames with n > 0 or an unknown format is ERR_ARG with
+ * nothing written. Any thread. */
 EMOLIP_API int emolip_format_frames(int format, const emolip_frame *frames,
                                     size_t n, char *buf, size_t cap,
                                     size_t *len, size_t *done);

@@ -149,10 +149,11 @@ static int csv_header(text_out *o)
 
 /* ---- frames ---- */
 
-/* A frame's text is written at full speed, without a bound check per byte,
- * into room for the longest text a frame can have, then copied out under
- * the buffer rules (or written straight into the caller's buffer when that
- * has the room). The longest texts, without the NUL:
+/* A frame's text is written at full speed, without a bound check per byte
+ * and with scratch bytes past its end (zeros, or characters written over
+ * next), into room for the longest text a frame can have, then copied out
+ * under the buffer rules (a block is written straight into the caller's
+ * buffer where that has the room). The longest texts, without the NUL:
  * - .fap: the mask line, 68 flags, 67 blanks and LF: 136 bytes; the value
  *   line, the index (an int64 >= 0: at most 19 digits), at most 66 values
  *   (FAPs 1 and 2 are never masked) of at most a blank and 11 characters
@@ -341,6 +342,7 @@ static void fap_run_init(fap_run *r)
     r->have_mask = 0;
     r->nset = 0;
     r->index = -1;
+    memset(r->digits, 0, sizeof r->digits); /* all of them are copied */
     r->ndigits = 0;
 }
 
@@ -551,16 +553,12 @@ int emolip_format_frame(int format, const emolip_frame *frame, char *buf,
     if (st != EMOLIP_OK)
         return reject(buf, cap, len, st);
 
+    /* in room, then as snprintf: what fits, NUL-terminated, and no byte of
+     * buf past the NUL touched (the writers leave scratch past the text) */
     char room[FRAME_MAX + 1];
-    char *dst = cap > max ? buf : room; /* the caller's, when it surely fits */
-    size_t n = frame_text(fap, &run, dst, frame);
+    size_t n = frame_text(fap, &run, room, frame);
     if (len)
         *len = n;
-    if (dst == buf) {
-        buf[n] = '\0';
-        return EMOLIP_OK;
-    }
-    /* as snprintf: what fits, NUL-terminated */
     if (cap == 0)
         return EMOLIP_ERR_BUFFER;
     size_t keep = n < cap ? n : cap - 1;

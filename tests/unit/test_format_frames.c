@@ -339,6 +339,34 @@ static void test_known_text(void)
               "got:\n%s", got);
 }
 
+/* emolip_format_frame writes the text and its NUL, nothing past them, as
+ * snprintf; emolip_format_frames stays inside cap. */
+static void test_bytes_past_the_text(void)
+{
+    emolip_frame f[4];
+    make_frames(f, 4);
+    for (int format = EMOLIP_FORMAT_FAP; format <= EMOLIP_FORMAT_CSV; format++) {
+        for (int i = 0; i < 4; i++) {
+            char buf[2048];
+            size_t len = 0;
+            memset(buf, 'X', sizeof buf);
+            CHECK_STATUS(emolip_format_frame(format, &f[i], buf, sizeof buf, &len), EMOLIP_OK);
+            size_t untouched = 0;
+            for (size_t k = len + 1; k < sizeof buf; k++)
+                untouched += buf[k] == 'X';
+            CHECK_MSG(untouched == sizeof buf - len - 1, "%s frame %d: %zu bytes past the NUL "
+                      "written", format_name(format), i, sizeof buf - len - 1 - untouched);
+        }
+        char block[4096];
+        size_t len = 0, done = 0;
+        memset(block, 'X', sizeof block);
+        CHECK_STATUS(emolip_format_frames(format, f, 4, block, 3000, &len, &done), EMOLIP_OK);
+        CHECK(done == 4 && block[len] == '\0');
+        for (size_t k = 3000; k < sizeof block; k++)
+            CHECK(block[k] == 'X');
+    }
+}
+
 int main(void)
 {
     emolip_frame *f = malloc(NFRAMES * sizeof *f);
@@ -352,5 +380,6 @@ int main(void)
     test_empty_and_arguments();
     test_refused_frames();
     test_known_text();
+    test_bytes_past_the_text();
     return check_report("test_format_frames");
 }
