@@ -49,6 +49,14 @@
 #define EMO_ALWAYS_INLINE inline
 #endif
 
+/* A rare path (an error, a growth) kept out of its caller, so that the
+ * caller's usual case pays nothing for it. */
+#if defined(__GNUC__)
+#define EMO_NOINLINE __attribute__((noinline))
+#else
+#define EMO_NOINLINE
+#endif
+
 /* Before a loop over a fixed number of lanes (2 to 4 turns): unrolled, as
  * -O2 leaves such loops rolled. */
 #if defined(__clang__)
@@ -349,6 +357,14 @@ int emo_fail(const emo_lines *r, char *err, size_t errcap, int status,
              const char *fmt, ...) EMO_PRINTF(5, 6);
 /* Parses a finite double; 0 on success, -1 otherwise. */
 int emo_parse_double(const char *s, double *out);
+/* The usual case of emo_parse_double, read from a text that need not end
+ * in a NUL: the plain decimal at the start of s[0..n) (an optional sign,
+ * digits and at most one '.', 1 to 15 digits in all). Returns the bytes it
+ * takes, with *out the value emo_parse_double gives those bytes alone, or
+ * 0 (and *out untouched) when s does not start with one. Whatever follows
+ * is the caller's to judge: "1.5x" takes 3 bytes, and emo_parse_double
+ * refuses it. */
+size_t emo_plain_decimal(const char *s, size_t n, double *out);
 int emo_parse_int(const char *s, long *out);
 /* Copies at most cap-1 bytes and NUL-terminates. */
 void emo_strlcpy(char *dst, const char *src, size_t cap);

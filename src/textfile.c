@@ -269,52 +269,53 @@ int emo_lines_next(emo_lines *r, char *err, size_t errcap)
 
 /* A plain decimal ("-12.345", at most 15 digits) is its digits as a whole
  * number m over 10^k, both exact in a double: the one division rounds as
- * strtod rounds (correctly). Returns 0 if s is not one. */
-static int plain_decimal(const char *s, double *out)
+ * strtod rounds (correctly). */
+size_t emo_plain_decimal(const char *s, size_t n, double *out)
 {
     static const double pow10[16] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                      1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
-    const char *p = s;
-    int neg = *p == '-';
-    if (*p == '-' || *p == '+')
-        p++;
-    uint64_t m = 0;
-    int digits = 0, decimals = -1;
-    for (;; p++) {
-        if (*p >= '0' && *p <= '9') {
-            if (++digits > 15)
-                return 0;
-            m = m * 10 + (uint64_t)(*p - '0');
-            if (decimals >= 0)
-                decimals++;
-        } else if (*p == '.' && decimals < 0) {
-            decimals = 0;
-        } else {
-            break;
-        }
+    const unsigned char *p = (const unsigned char *)s, *end = p + n;
+    int neg = 0;
+    if (p < end && (*p == '-' || *p == '+'))
+        neg = *p++ == '-';
+    const unsigned char *whole = p;
+    uint64_t m = 0; /* may wrap past 19 digits: more than 15 are refused */
+    for (unsigned d; p < end && (d = *p - (unsigned)'0') <= 9; p++)
+        m = m * 10 + d;
+    size_t digits = (size_t)(p - whole), decimals = 0;
+    if (p < end && *p == '.') {
+        const unsigned char *frac = ++p;
+        for (unsigned d; p < end && (d = *p - (unsigned)'0') <= 9; p++)
+            m = m * 10 + d;
+        decimals = (size_t)(p - frac);
+        digits += decimals;
     }
-    if (*p != '\0' || digits == 0)
+    if (digits == 0 || digits > 15)
         return 0;
-    double v = (double)m;
+    double v = (double)(int64_t)m; /* m < 10^15 */
     if (decimals > 0)
         v /= pow10[decimals];
     *out = neg ? -v : v;
-    return 1;
+    return (size_t)(p - (const unsigned char *)s);
 }
 
 int emo_parse_double(const char *s, double *out)
 {
     if (!s || !*s)
         return -1;
-    if (plain_decimal(s, out))
+    size_t n = strlen(s);
+    double v;
+    if (emo_plain_decimal(s, n, &v) == n) {
+        *out = v;
         return 0; /* the usual case, at a fraction of strtod's cost */
+    }
     /* decimal only: strtod would also take hexadecimal, "inf" and "nan" */
     for (const char *c = s; *c; c++)
         if (!strchr("0123456789+-.eE", *c))
             return -1;
     char *end;
     errno = 0;
-    double v = strtod(s, &end);
+    v = strtod(s, &end);
     if (*end != '\0' || errno == ERANGE || !isfinite(v))
         return -1;
     *out = v;

@@ -51,12 +51,74 @@ static void xlabel_fields(rd_tokens *t)
     }
 }
 
+static const unsigned char *skip_blanks(const unsigned char *p, const unsigned char *end)
+{
+    while (p < end && (*p == ' ' || *p == '\t'))
+        p++;
+    return p;
+}
+
+/* The usual line of segments, read once where it stands in the text: "END
+ * COLOUR PHONE" or "END COLOUR", END a plain decimal (emo_plain_decimal)
+ * not before the end before, COLOUR up to 18 digits, PHONE printable ASCII
+ * without ';' that fits EMOLIP_MAX_SYMBOL, the fields apart by spaces and
+ * tabs and the line ended by LF, CRLF or the text. Returns 1 with the line
+ * read and its phoneme added as rd_read_segs adds it, a negative status
+ * from rd_add_n, or 0 for any other line, left unread: rd_read_segs reads
+ * that by the general rules, which also say what is wrong with it. */
+static int segs_plain_line(rd *r, int64_t *prev)
+{
+    const unsigned char *line = (const unsigned char *)r->p, *end = (const unsigned char *)r->end;
+    const unsigned char *p = skip_blanks(line, end);
+    double seconds;
+    size_t k = emo_plain_decimal((const char *)p, (size_t)(end - p), &seconds);
+    const unsigned char *colour = skip_blanks(p + k, end);
+    if (k == 0 || colour == p + k)
+        return 0; /* END is not a plain decimal followed by a blank */
+    p = colour;
+    while (p < end && (unsigned)(*p - '0') <= 9)
+        p++;
+    if (p == colour || p - colour > 18)
+        return 0;
+    const unsigned char *symbol = skip_blanks(p, end);
+    if (symbol == p && p < end && *p != '\n' && *p != '\r')
+        return 0; /* COLOUR runs into something else */
+    p = symbol;
+    while (p < end && (unsigned)(*p - 0x21) < 0x5e && *p != ';') /* '!' to '~' */
+        p++;
+    size_t n = (size_t)(p - symbol); /* 0: an empty label, a silence */
+    p = skip_blanks(p, end);
+    const unsigned char *next = p; /* past the line's end */
+    if (p < end && *p == '\n')
+        next = p + 1;
+    else if (p + 1 < end && *p == '\r' && p[1] == '\n')
+        next = p + 2;
+    else if (p < end)
+        return 0; /* a fourth field, a byte not taken above, or CR alone */
+    int64_t tick = rd_ticks(seconds, (double)RD_TICKS);
+    if ((size_t)(p - line) > RD_MAX_LINE || tick < *prev || n >= EMOLIP_MAX_SYMBOL)
+        return 0;
+    r->p = (const char *)next;
+    r->line++;
+    int rc = rd_add_n(r, (const char *)symbol, n, tick - *prev, r->line);
+    if (rc == EMOLIP_OK)
+        *prev = tick;
+    return rc == EMOLIP_OK ? 1 : rc;
+}
+
 int rd_read_segs(rd *r)
 {
     rd_tokens t;
     int rc, in_header = 1, first = 1, header_line = 0;
     int64_t prev = 0;
-    while ((rc = rd_next_tokens(r, 0, &t)) > 0) {
+    for (;;) {
+        if (!in_header && (rc = segs_plain_line(r, &prev)) != 0) {
+            if (rc < 0)
+                return rc;
+            continue;
+        }
+        if ((rc = rd_next_tokens(r, 0, &t)) <= 0)
+            break;
         if (in_header) {
             if (t.n == 1 && strcmp(t.tok[0], "#") == 0) {
                 in_header = 0;

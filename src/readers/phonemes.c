@@ -169,9 +169,18 @@ int rd_whole(const char *s, long long *out)
 {
     if (!s || !*s)
         return -1;
+    /* the usual case: up to 18 digits, which no long long overflows */
+    long long v = 0;
+    size_t k = 0;
+    while (k < 18 && (unsigned)(s[k] - '0') <= 9)
+        v = v * 10 + (s[k++] - '0');
+    if (s[k] == '\0') {
+        *out = v;
+        return 0;
+    }
     char *end;
     errno = 0;
-    long long v = strtoll(s, &end, 10);
+    v = strtoll(s, &end, 10);
     if (*end != '\0' || errno == ERANGE)
         return -1;
     *out = v;
@@ -188,14 +197,6 @@ int rd_is_whole(const char *s)
 {
     long long v;
     return rd_whole(s, &v) == 0;
-}
-
-int64_t rd_ticks(double value, double ticks_per_unit)
-{
-    double t = value * ticks_per_unit;
-    if (!isfinite(t) || t < 0 || t > 1e17)
-        return -1;
-    return (int64_t)llround(t);
 }
 
 /* ---- errors, warnings, phonemes ---- */
@@ -245,32 +246,67 @@ int rd_warn(rd *r, int line, const char *fmt, ...)
 
 int rd_add(rd *r, const char *symbol, int64_t ticks, int line)
 {
-    size_t n = strlen(symbol);
+    return rd_add_n(r, symbol, strlen(symbol), ticks, line);
+}
+
+/* What rd_add_n refuses, said out of its way (its usual case then saves
+ * no registers for a call). */
+enum { ADD_LONG, ADD_CONTROL, ADD_NEGATIVE, ADD_NOMEM, ADD_LATE };
+
+static EMO_NOINLINE int add_refused(rd *r, int why, const char *symbol, size_t n, int line)
+{
+    int shown = n < 40 ? (int)n : 40; /* of the symbol, in messages */
+    switch (why) {
+    case ADD_LONG:
+        return rd_error(r, line, EMOLIP_ERR_PARSE, "phoneme '%.*s...' is longer than %d bytes",
+                        shown, symbol, EMOLIP_MAX_SYMBOL - 1);
+    case ADD_CONTROL:
+        return rd_error(r, line, EMOLIP_ERR_PARSE, "control character in phoneme '%.*s'",
+                        shown, symbol);
+    case ADD_NEGATIVE:
+        return rd_error(r, line, EMOLIP_ERR_PARSE, "negative duration for '%.*s'", shown,
+                        symbol);
+    case ADD_NOMEM:
+        return rd_error(r, 0, EMOLIP_ERR_NOMEM, "out of memory");
+    default:
+        return rd_error(r, line, EMOLIP_ERR_LIMIT, "'%.*s' would end after 1e10 s: no "
+                        "utterance lasts that long", shown, symbol);
+    }
+}
+
+/* rd_add_n of a phoneme for which there is no room yet. */
+static EMO_NOINLINE int add_grown(rd *r, const char *symbol, size_t n, int64_t ticks, int line)
+{
+    emolip_phonemes *o = r->out;
+    size_t cap = o->cap ? o->cap * 2 : 64;
+    rd_phone *ph = realloc(o->ph, cap * sizeof *ph);
+    if (!ph)
+        return add_refused(r, ADD_NOMEM, symbol, n, line);
+    o->ph = ph;
+    o->cap = cap;
+    return rd_add_n(r, symbol, n, ticks, line);
+}
+
+int rd_add_n(rd *r, const char *symbol, size_t n, int64_t ticks, int line)
+{
     if (n >= EMOLIP_MAX_SYMBOL)
-        return rd_error(r, line, EMOLIP_ERR_PARSE, "phoneme '%.40s...' is longer than %d bytes",
-                        symbol, EMOLIP_MAX_SYMBOL - 1);
+        return add_refused(r, ADD_LONG, symbol, n, line);
     for (size_t i = 0; i < n; i++)
         if ((unsigned char)symbol[i] < 0x20 || symbol[i] == 0x7f)
-            return rd_error(r, line, EMOLIP_ERR_PARSE, "control character in phoneme '%s'",
-                            symbol);
+            return add_refused(r, ADD_CONTROL, symbol, n, line);
     if (ticks < 0)
-        return rd_error(r, line, EMOLIP_ERR_PARSE, "negative duration for '%s'", symbol);
+        return add_refused(r, ADD_NEGATIVE, symbol, n, line);
     emolip_phonemes *o = r->out;
-    if (o->n == o->cap) {
-        size_t cap = o->cap ? o->cap * 2 : 64;
-        rd_phone *ph = realloc(o->ph, cap * sizeof *ph);
-        if (!ph)
-            return rd_error(r, 0, EMOLIP_ERR_NOMEM, "out of memory");
-        o->ph = ph;
-        o->cap = cap;
-    }
+    if (o->n == o->cap)
+        return add_grown(r, symbol, n, ticks, line);
     rd_phone *ph = &o->ph[o->n];
     int64_t start = o->n ? o->ph[o->n - 1].start + o->ph[o->n - 1].ticks : 0;
     /* 1e17 ticks (317 years) at most, so that no sum of two overflows */
     if (ticks > (int64_t)1e17 || start > (int64_t)1e17)
-        return rd_error(r, line, EMOLIP_ERR_LIMIT, "'%s' would end after 1e10 s: no "
-                        "utterance lasts that long", symbol);
-    memcpy(ph->symbol, symbol, n + 1);
+        return add_refused(r, ADD_LATE, symbol, n, line);
+    for (size_t i = 0; i < n; i++) /* a symbol is short: a loop costs less than a call */
+        ph->symbol[i] = symbol[i];
+    ph->symbol[n] = '\0';
     ph->start = start;
     ph->ticks = ticks;
     ph->line = line;

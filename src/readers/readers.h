@@ -18,6 +18,7 @@
 
 #include "../internal.h"
 
+#include <math.h>
 #include <stdint.h>
 
 #define RD_TICKS 10000000LL /* 100 ns a second */
@@ -110,6 +111,8 @@ int rd_warn(rd *r, int line, const char *fmt, ...) EMO_PRINTF(3, 4);
 /* Appends a phoneme of ticks duration after the last (a symbol of printable
  * bytes that fits EMOLIP_MAX_SYMBOL). */
 int rd_add(rd *r, const char *symbol, int64_t ticks, int line);
+/* rd_add of the n bytes at symbol (no NUL among them, none needed after). */
+int rd_add_n(rd *r, const char *symbol, size_t n, int64_t ticks, int line);
 /* Appends a phoneme from start to end, with a silence before it when it
  * starts after the last ends; an overlap is an error. */
 int rd_add_span(rd *r, const char *symbol, int64_t start, int64_t end, int line);
@@ -124,8 +127,17 @@ int rd_share(const char *s, double *out);
 int rd_level(const char *text, int articulation, double *out);
 
 /* Seconds (value * ticks_per_unit ticks) to ticks; -1 for a value no
- * utterance has. */
-int64_t rd_ticks(double value, double ticks_per_unit);
+ * utterance has. Inline: the readers call it for every time they read. */
+static inline int64_t rd_ticks(double value, double ticks_per_unit)
+{
+    double t = value * ticks_per_unit;
+    if (!isfinite(t) || t < 0 || t > 1e17)
+        return -1;
+    /* llround(t) without the call: for 0 <= t <= 1e17 the whole part and
+     * the fraction t - whole are exact, and a half rounds up */
+    int64_t whole = (int64_t)t;
+    return whole + (t - (double)whole >= 0.5);
+}
 int rd_number(const char *s, double *out); /* decimal only; 0 or -1 */
 int rd_whole(const char *s, long long *out);
 int rd_is_number(const char *s);
