@@ -433,6 +433,7 @@ int rd_read_json(rd *r)
         return rc;
     }
     int64_t prev = 0;
+    rd_reserve(r, 2 * list->n); /* each phoneme, and a silence before it */
     for (size_t i = 0; rc == EMOLIP_OK && i < list->n; i++) {
         const rd_json *p = &list->kid[i];
         const rd_json *sym = rd_json_get(p, "symbol"), *du = rd_json_get(p, "duration"),
@@ -525,9 +526,7 @@ int rd_read_gentle(rd *r)
                           "seconds", i);
             break;
         }
-        int64_t prev = r->out->n ? r->out->ph[r->out->n - 1].start +
-                                       r->out->ph[r->out->n - 1].ticks
-                                 : 0;
+        int64_t prev = r->out->end;
         if (a < prev - 1) {
             rc = rd_error(r, st->line, EMOLIP_ERR_PARSE, "words[%zu] starts before the word "
                           "before it ends", i);

@@ -224,6 +224,7 @@ static double labels_unit(rd *r, const labels *ls, int format)
 static int labels_emit(rd *r, const labels *ls, double unit)
 {
     int rc;
+    rd_reserve(r, 2 * ls->n); /* each label, and a silence before it */
     for (size_t i = 0; i < ls->n; i++) {
         const lab_entry *l = &ls->l[i];
         int64_t a = rd_ticks(l->start, unit), b = rd_ticks(l->end, unit);

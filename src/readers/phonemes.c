@@ -274,12 +274,45 @@ static EMO_NOINLINE int add_refused(rd *r, int why, const char *symbol, size_t n
     }
 }
 
+/* The room the first phoneme makes: one for each line still to read, what
+ * a reader of a phoneme a line needs (those that add their phonemes once
+ * all is read reserve their own), from 64 to 2^20 (a day of speech). The
+ * pages that no phoneme reaches are never touched, and the room doubles
+ * when it falls short; so the phonemes of a long file are written once,
+ * not copied at each doubling. */
+#define FIRST_ROOM_MIN 64
+#define FIRST_ROOM_MAX ((size_t)1 << 20)
+
+static size_t first_room(const rd *r)
+{
+    size_t lines = 1;
+    if (r->p && r->p < r->end)
+        for (const char *q = r->p; lines < FIRST_ROOM_MAX &&
+                                   (q = memchr(q, '\n', (size_t)(r->end - q))) != NULL;
+             q++)
+            lines++;
+    return lines > FIRST_ROOM_MIN ? lines : FIRST_ROOM_MIN;
+}
+
+void rd_reserve(rd *r, size_t n)
+{
+    emolip_phonemes *o = r->out;
+    rd_phone *ph = n > o->cap && n <= SIZE_MAX / sizeof *ph ? realloc(o->ph, n * sizeof *ph)
+                                                             : NULL;
+    if (ph) {
+        o->ph = ph;
+        o->cap = n;
+    }
+}
+
 /* rd_add_n of a phoneme for which there is no room yet. */
 static EMO_NOINLINE int add_grown(rd *r, const char *symbol, size_t n, int64_t ticks, int line)
 {
     emolip_phonemes *o = r->out;
-    size_t cap = o->cap ? o->cap * 2 : 64;
+    size_t cap = o->cap ? o->cap * 2 : first_room(r);
     rd_phone *ph = realloc(o->ph, cap * sizeof *ph);
+    if (!ph && !o->cap && cap > FIRST_ROOM_MIN) /* no memory for the estimate */
+        ph = malloc((cap = FIRST_ROOM_MIN) * sizeof *ph);
     if (!ph)
         return add_refused(r, ADD_NOMEM, symbol, n, line);
     o->ph = ph;
@@ -299,27 +332,24 @@ int rd_add_n(rd *r, const char *symbol, size_t n, int64_t ticks, int line)
     emolip_phonemes *o = r->out;
     if (o->n == o->cap)
         return add_grown(r, symbol, n, ticks, line);
-    rd_phone *ph = &o->ph[o->n];
-    int64_t start = o->n ? o->ph[o->n - 1].start + o->ph[o->n - 1].ticks : 0;
     /* 1e17 ticks (317 years) at most, so that no sum of two overflows */
-    if (ticks > (int64_t)1e17 || start > (int64_t)1e17)
+    if (ticks > (int64_t)1e17 || o->end > (int64_t)1e17)
         return add_refused(r, ADD_LATE, symbol, n, line);
+    rd_phone *ph = &o->ph[o->n];
     for (size_t i = 0; i < n; i++) /* a symbol is short: a loop costs less than a call */
         ph->symbol[i] = symbol[i];
     ph->symbol[n] = '\0';
-    ph->start = start;
-    ph->ticks = ticks;
+    ph->start = o->end;
     ph->line = line;
-    ph->stress = EMOLIP_STRESS_AUTO;
     ph->expr = -1;
+    o->end += ticks;
     o->n++;
     return EMOLIP_OK;
 }
 
 int rd_add_span(rd *r, const char *symbol, int64_t start, int64_t end, int line)
 {
-    emolip_phonemes *o = r->out;
-    int64_t prev = o->n ? o->ph[o->n - 1].start + o->ph[o->n - 1].ticks : 0;
+    int64_t prev = r->out->end;
     int rc;
     if (end < start)
         return rd_error(r, line, EMOLIP_ERR_PARSE, "ends before it starts");
@@ -864,8 +894,7 @@ EMOLIP_API double emolip_phonemes_start(const emolip_phonemes *p, size_t i)
 
 EMOLIP_API double emolip_phonemes_duration(const emolip_phonemes *p, size_t i)
 {
-    const rd_phone *ph = phone_at(p, i);
-    return ph ? (double)ph->ticks / (double)RD_TICKS : 0.0;
+    return phone_at(p, i) ? (double)rd_phone_ticks(p, i) / (double)RD_TICKS : 0.0;
 }
 
 EMOLIP_API int64_t emolip_phonemes_start_ticks(const emolip_phonemes *p, size_t i)
@@ -876,14 +905,13 @@ EMOLIP_API int64_t emolip_phonemes_start_ticks(const emolip_phonemes *p, size_t 
 
 EMOLIP_API int64_t emolip_phonemes_duration_ticks(const emolip_phonemes *p, size_t i)
 {
-    const rd_phone *ph = phone_at(p, i);
-    return ph ? ph->ticks : 0;
+    return phone_at(p, i) ? rd_phone_ticks(p, i) : 0;
 }
 
 EMOLIP_API int emolip_phonemes_stress(const emolip_phonemes *p, size_t i)
 {
-    const rd_phone *ph = phone_at(p, i);
-    return ph ? ph->stress : EMOLIP_STRESS_AUTO;
+    (void)p, (void)i; /* no format read gives one yet */
+    return EMOLIP_STRESS_AUTO;
 }
 
 EMOLIP_API int emolip_phonemes_line(const emolip_phonemes *p, size_t i)
@@ -1047,7 +1075,7 @@ static int check_plausible(rd *r, int seen, int fmt)
     size_t n = 0;
     for (size_t i = 0; i < r->out->n; i++)
         if (r->out->ph[i].symbol[0]) {
-            speech += r->out->ph[i].ticks;
+            speech += rd_phone_ticks(r->out, i);
             n++;
         }
     if (n < 3)
@@ -1133,10 +1161,10 @@ EMOLIP_API int emolip_phonemes_read(emolip_phonemes **out, const char *text, siz
             rc = rd_error(&r, 0, EMOLIP_ERR_PARSE, "no phonemes");
         /* a duration no phoneme has: the file is not what its name says */
         for (size_t i = 0; rc == EMOLIP_OK && i < p->n; i++)
-            if (p->ph[i].ticks > RD_MAX_PHONEME_TICKS)
+            if (rd_phone_ticks(p, i) > RD_MAX_PHONEME_TICKS)
                 rc = rd_error(&r, p->ph[i].line, EMOLIP_ERR_LIMIT,
                               "'%s' would last %.0f s: no phoneme lasts more than 60 s",
-                              p->ph[i].symbol, (double)p->ph[i].ticks / RD_TICKS);
+                              p->ph[i].symbol, (double)rd_phone_ticks(p, i) / RD_TICKS);
         if (rc == EMOLIP_OK)
             rc = check_plausible(&r, seen, fmt);
         /* an option the format has no use for is said, not dropped silently */

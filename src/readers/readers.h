@@ -50,11 +50,14 @@ enum rd_format {
     RD_NOT_EMPTY
 };
 
+/* A phoneme read. Phonemes follow each other, each from where the one
+ * before ends (emolip_phonemes.end closes the last), so its start is all
+ * the time a phoneme keeps (rd_phone_ticks); no format read gives a stress
+ * yet. 48 bytes, which a long file touches page by page. */
 typedef struct rd_phone {
     char symbol[EMOLIP_MAX_SYMBOL];
-    int64_t start, ticks;
+    int64_t start;
     int line;
-    int stress;
     int expr; /* index into the expressions, or -1 */
 } rd_phone;
 
@@ -74,6 +77,7 @@ typedef struct rd_warning {
 struct emolip_phonemes {
     rd_phone *ph;
     size_t n, cap;
+    int64_t end; /* of the last phoneme, 0 before the first */
     rd_expr *expr;
     size_t nexpr, exprcap;
     rd_warning *warn;
@@ -111,8 +115,16 @@ int rd_warn(rd *r, int line, const char *fmt, ...) EMO_PRINTF(3, 4);
 /* Appends a phoneme of ticks duration after the last (a symbol of printable
  * bytes that fits EMOLIP_MAX_SYMBOL). */
 int rd_add(rd *r, const char *symbol, int64_t ticks, int line);
+/* Room for n phonemes in all, for a reader that knows how many it adds at
+ * most; if there is no memory for it, rd_add grows the room as it goes. */
+void rd_reserve(rd *r, size_t n);
 /* rd_add of the n bytes at symbol (no NUL among them, none needed after). */
 int rd_add_n(rd *r, const char *symbol, size_t n, int64_t ticks, int line);
+/* Phoneme i lasts until the next starts. */
+static inline int64_t rd_phone_ticks(const emolip_phonemes *o, size_t i)
+{
+    return (i + 1 < o->n ? o->ph[i + 1].start : o->end) - o->ph[i].start;
+}
 /* Appends a phoneme from start to end, with a silence before it when it
  * starts after the last ends; an overlap is an error. */
 int rd_add_span(rd *r, const char *symbol, int64_t start, int64_t end, int line);

@@ -861,6 +861,7 @@ static int tg_to_phones(rd *r, const tg_file *f, const tg_tier *tier)
 {
     int rc;
     int64_t prev = 0;
+    rd_reserve(r, 2 * (size_t)tier->n); /* each interval, and a silence before it */
     for (long i = 0; i < tier->n; i++) {
         const tg_interval *iv = &tier->iv[i];
         int64_t a = rd_ticks(iv->xmin, (double)RD_TICKS);
@@ -918,7 +919,7 @@ static int tg_track(rd *r, const tg_file *f, const tg_tier *phones)
     emolip_phonemes *u = r->out;
     long pos[3] = {0, 0, 0};
     for (size_t i = 0; i < u->n; i++) {
-        double mid = (double)(u->ph[i].start + u->ph[i].ticks / 2) / RD_TICKS;
+        double mid = (double)(u->ph[i].start + rd_phone_ticks(u, i) / 2) / RD_TICKS;
         rd_expr x;
         rd_expr_clear(&x);
         int given = 0;
