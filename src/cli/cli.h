@@ -119,6 +119,9 @@ const char *cli_display_name(const char *path);
 
 /* Allocation that reports failure and exits with CLI_EXIT_FAIL. */
 void *cli_xrealloc(void *p, size_t size);
+/* s into dst[cap], cut to fit: for what is copied once a phoneme, where
+ * snprintf would cost more than the rest of the work. */
+void cli_copy_text(char *dst, size_t cap, const char *s);
 
 /* x in fixed notation with the given decimals (0..9), rounded half away
  * from zero, independent of the C locale; "-0" is never written. buf holds

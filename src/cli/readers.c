@@ -211,7 +211,7 @@ int cli_parse_phonemes(cli_utt *out, const char *source, const char *text, size_
     out->cap = n ? n : 1;
     for (size_t i = 0; i < n; i++) {
         cli_phone *ph = &out->phone[out->n++];
-        snprintf(ph->symbol, sizeof ph->symbol, "%s", emolip_phonemes_symbol(p, i));
+        cli_copy_text(ph->symbol, sizeof ph->symbol, emolip_phonemes_symbol(p, i));
         ph->ticks = emolip_phonemes_duration_ticks(p, i);
         ph->line = emolip_phonemes_line(p, i);
         ph->expr = -1;

@@ -128,22 +128,12 @@ int cli_utt_expr(cli_utt *u, const cli_expr *x)
 }
 
 /* Copies the fields src gives into dst. */
-/* s into dst[cap], cut to fit (once a phoneme: no printf). */
-static void copy_text(char *dst, size_t cap, const char *s)
-{
-    size_t n = strlen(s);
-    if (n >= cap)
-        n = cap - 1;
-    memcpy(dst, s, n);
-    dst[n] = '\0';
-}
-
 static void overlay(cli_expr *dst, const cli_expr *src)
 {
     if (src->emotion[0]) {
-        copy_text(dst->emotion, sizeof dst->emotion, src->emotion);
+        cli_copy_text(dst->emotion, sizeof dst->emotion, src->emotion);
         dst->intensity = src->intensity;
-        copy_text(dst->where, sizeof dst->where, src->where);
+        cli_copy_text(dst->where, sizeof dst->where, src->where);
     }
     if (!isnan(src->tension))
         dst->tension = src->tension;
@@ -155,10 +145,10 @@ void cli_expr_effective(const cli_settings *base, const cli_track *track,
                         int64_t mid, const cli_expr *own, cli_expr *out)
 {
     cli_expr_clear(out);
-    copy_text(out->emotion, sizeof out->emotion, base->emotion[0] ? base->emotion : "neutral");
+    cli_copy_text(out->emotion, sizeof out->emotion, base->emotion[0] ? base->emotion : "neutral");
     out->tension = base->tension;
     out->articulation = base->articulation;
-    copy_text(out->where, sizeof out->where, "--emotion");
+    cli_copy_text(out->where, sizeof out->where, "--emotion");
     const cli_expr *span = track ? cli_track_at(track, mid) : NULL;
     if (span)
         overlay(out, span);

@@ -213,6 +213,15 @@ void *cli_xrealloc(void *p, size_t size)
     return q;
 }
 
+void cli_copy_text(char *dst, size_t cap, const char *s)
+{
+    size_t n = strlen(s);
+    if (n >= cap)
+        n = cap - 1;
+    memcpy(dst, s, n);
+    dst[n] = '\0';
+}
+
 static int buf_reserve(cli_buf *b, size_t extra)
 {
     if (extra > SIZE_MAX / 2 - b->len)
@@ -291,20 +300,33 @@ int cli_read_all(const char *path, cli_buf *out)
     FILE *f = is_stdin ? stdin : fopen(path, "rb");
     if (!f)
         return cli_error(CLI_EXIT_USAGE, "%s: %s", path, strerror(errno));
-    char chunk[65536];
+    /* Read straight into the buffer, sized at once for a regular file (and
+     * a byte more, for the read that finds the end): a buffer that doubles
+     * as it fills copies the text at each step, and every page it copies
+     * to is one more page fault. */
+    struct stat st;
+    size_t want = 65536;
+    if (fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0 &&
+        (uintmax_t)st.st_size <= MAX_INPUT_BYTES)
+        want = (size_t)st.st_size + 1;
     size_t n;
     int status = CLI_EXIT_OK;
-    while ((n = fread(chunk, 1, sizeof chunk, f)) > 0) {
+    for (;;) {
+        /* room for a byte besides the NUL, or more room */
+        if (out->cap - out->len < 2 && buf_reserve(out, want) != 0) {
+            status = cli_error(CLI_EXIT_FAIL, "%s: out of memory",
+                               cli_display_name(path));
+            break;
+        }
+        if ((n = fread(out->data + out->len, 1, out->cap - out->len - 1, f)) == 0)
+            break;
         if (out->len + n > MAX_INPUT_BYTES) {
             status = cli_error(CLI_EXIT_USAGE, "%s: larger than %u MiB",
                                cli_display_name(path), MAX_INPUT_BYTES >> 20);
             break;
         }
-        if (cli_buf_add(out, chunk, n) != 0) {
-            status = cli_error(CLI_EXIT_FAIL, "%s: out of memory",
-                               cli_display_name(path));
-            break;
-        }
+        out->len += n;
+        want = 65536;
     }
     if (status == CLI_EXIT_OK && ferror(f))
         status = cli_error(CLI_EXIT_FAIL, "%s: read error: %s",
