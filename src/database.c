@@ -204,7 +204,7 @@ static int number(db_parser *p, int i, const range *rg, double *out,
 {
     const char *tok = p->r.tok[i];
     double v;
-    int bad = emo_parse_double(tok, &v) != 0;
+    int bad = emo_lines_number(&p->r, i, &v) != 0;
     if (!bad && in_range(v, rg)) {
         *out = v;
         return 0;

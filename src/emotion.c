@@ -218,7 +218,7 @@ static int parse_row(emo_parser *p, int e)
                     "row %s: expected %d weights (ULH LLH JAW LW UP LP LC), found %d",
                     row, EMO_NL, r->ntok - 1);
     for (int lip = 0; lip < EMO_NL; lip++)
-        if (emo_parse_double(r->tok[1 + lip], &p->m[e][lip]) != 0)
+        if (emo_lines_number(r, 1 + lip, &p->m[e][lip]) != 0)
             return fail(p, EMOLIP_ERR_PARSE,
                         "row %s, column %s: expected a number, found '%s'", row,
                         emolip_lip_name(lip), r->tok[1 + lip]);

@@ -333,7 +333,9 @@ int emo_load_file(void *out, int have_out, const char *path, emo_load_mem_fn loa
                   char *err, size_t errcap);
 
 /* A line reader over a text buffer: handles LF, CRLF and CR, a UTF-8 BOM,
- * '#' comments and blank lines, splits on blanks. */
+ * '#' comments and blank lines, splits on blanks. A token that is a plain
+ * decimal is read as one as the line is split (emo_lines_number), so that
+ * the bytes of a number are read once. */
 #define EMO_MAX_TOKENS 64
 typedef struct emo_lines {
     const char *data;
@@ -343,6 +345,8 @@ typedef struct emo_lines {
     char buf[EMO_MAX_LINE + 1];
     int ntok;
     char *tok[EMO_MAX_TOKENS];
+    uint64_t plain;             /* bit i: tok[i] is a plain decimal, of value num[i] */
+    double num[EMO_MAX_TOKENS];
 } emo_lines;
 
 void emo_lines_init(emo_lines *r, const char *data, size_t len,
@@ -351,12 +355,21 @@ void emo_lines_init(emo_lines *r, const char *data, size_t len,
  * ntok set, 0 at the end, or a negative status (line too long, NUL byte,
  * too many tokens, invalid UTF-8) with the message in err. */
 int emo_lines_next(emo_lines *r, char *err, size_t errcap);
+/* Parses a finite double; 0 on success, -1 otherwise. */
+int emo_parse_double(const char *s, double *out);
+/* emo_parse_double(r->tok[i], out), for a token of the current line. */
+static inline int emo_lines_number(const emo_lines *r, int i, double *out)
+{
+    if (r->plain & (uint64_t)1 << i) {
+        *out = r->num[i];
+        return 0;
+    }
+    return emo_parse_double(r->tok[i], out);
+}
 /* The loaders' error: "source:line: message" for the reader's current line
  * (line 1 before the first) into err, and status returned. */
 int emo_fail(const emo_lines *r, char *err, size_t errcap, int status,
              const char *fmt, ...) EMO_PRINTF(5, 6);
-/* Parses a finite double; 0 on success, -1 otherwise. */
-int emo_parse_double(const char *s, double *out);
 /* The usual case of emo_parse_double, read from a text that need not end
  * in a NUL: the plain decimal at the start of s[0..n) (an optional sign,
  * digits and at most one '.', 1 to 15 digits in all). Returns the bytes it

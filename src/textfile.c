@@ -213,79 +213,27 @@ int emo_utf8_valid(const char *s, size_t n)
     return utf8_valid((const unsigned char *)s, n);
 }
 
-int emo_lines_next(emo_lines *r, char *err, size_t errcap)
-{
-    while (r->pos < r->len) {
-        size_t start = r->pos, end = start;
-        while (end < r->len && r->data[end] != '\n' && r->data[end] != '\r')
-            end++;
-        /* advance past the line ending: LF, CRLF or CR */
-        r->pos = end;
-        if (r->pos < r->len && r->data[r->pos] == '\r')
-            r->pos++;
-        if (r->pos < r->len && r->data[r->pos] == '\n' &&
-            (r->pos == end || r->data[r->pos - 1] == '\r'))
-            r->pos++;
-        r->line++;
-        size_t n = end - start;
-        if (n > EMO_MAX_LINE)
-            return emo_err(err, errcap, EMOLIP_ERR_LIMIT,
-                           "%s:%d: line longer than %d bytes", r->source, r->line,
-                           EMO_MAX_LINE);
-        if (memchr(r->data + start, '\0', n))
-            return emo_err(err, errcap, EMOLIP_ERR_PARSE,
-                           "%s:%d: NUL byte: not a text file", r->source, r->line);
-        if (!utf8_valid((const unsigned char *)r->data + start, n))
-            return emo_err(err, errcap, EMOLIP_ERR_PARSE,
-                           "%s:%d: invalid UTF-8 (convert the file from Latin-1?)",
-                           r->source, r->line);
-        memcpy(r->buf, r->data + start, n);
-        r->buf[n] = '\0';
-        char *hash = strchr(r->buf, '#');
-        if (hash)
-            *hash = '\0';
-        r->ntok = 0;
-        char *p = r->buf;
-        for (;;) {
-            while (*p == ' ' || *p == '\t')
-                p++;
-            if (!*p)
-                break;
-            if (r->ntok == EMO_MAX_TOKENS)
-                return emo_err(err, errcap, EMOLIP_ERR_LIMIT,
-                               "%s:%d: more than %d fields on a line", r->source,
-                               r->line, EMO_MAX_TOKENS);
-            r->tok[r->ntok++] = p;
-            while (*p && *p != ' ' && *p != '\t')
-                p++;
-            if (*p)
-                *p++ = '\0';
-        }
-        if (r->ntok > 0)
-            return 1;
-    }
-    return 0;
-}
-
 /* A plain decimal ("-12.345", at most 15 digits) is its digits as a whole
  * number m over 10^k, both exact in a double: the one division rounds as
- * strtod rounds (correctly). */
-size_t emo_plain_decimal(const char *s, size_t n, double *out)
+ * strtod rounds (correctly). Read from s up to end, or up to the NUL that
+ * ends no digit when end is NULL (a constant the compiler specialises). */
+static EMO_ALWAYS_INLINE size_t plain_decimal(const unsigned char *s, const unsigned char *end,
+                                              double *out)
 {
     static const double pow10[16] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                      1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
-    const unsigned char *p = (const unsigned char *)s, *end = p + n;
+    const unsigned char *p = s;
     int neg = 0;
-    if (p < end && (*p == '-' || *p == '+'))
+    if ((!end || p < end) && (*p == '-' || *p == '+'))
         neg = *p++ == '-';
     const unsigned char *whole = p;
     uint64_t m = 0; /* may wrap past 19 digits: more than 15 are refused */
-    for (unsigned d; p < end && (d = *p - (unsigned)'0') <= 9; p++)
+    for (unsigned d; (!end || p < end) && (d = *p - (unsigned)'0') <= 9; p++)
         m = m * 10 + d;
     size_t digits = (size_t)(p - whole), decimals = 0;
-    if (p < end && *p == '.') {
+    if ((!end || p < end) && *p == '.') {
         const unsigned char *frac = ++p;
-        for (unsigned d; p < end && (d = *p - (unsigned)'0') <= 9; p++)
+        for (unsigned d; (!end || p < end) && (d = *p - (unsigned)'0') <= 9; p++)
             m = m * 10 + d;
         decimals = (size_t)(p - frac);
         digits += decimals;
@@ -296,16 +244,129 @@ size_t emo_plain_decimal(const char *s, size_t n, double *out)
     if (decimals > 0)
         v /= pow10[decimals];
     *out = neg ? -v : v;
-    return (size_t)(p - (const unsigned char *)s);
+    return (size_t)(p - s);
+}
+
+/* Eight bytes at a time: whether a word of text holds a NUL, a LF, a CR or
+ * a byte above 0x7f. (w - 0x01...) & ~w sets the top bit of a byte that is
+ * zero (and perhaps of bytes above it, never when none is zero); a byte
+ * equal to c is zero in w ^ c. The answer does not depend on byte order. */
+#define EMO_ONES 0x0101010101010101u
+#define EMO_TOPS 0x8080808080808080u
+
+static int word_has_odd_byte(uint64_t w)
+{
+    uint64_t lf = w ^ (EMO_ONES * '\n'), cr = w ^ (EMO_ONES * '\r');
+    return ((((w - EMO_ONES) & ~w) | ((lf - EMO_ONES) & ~lf) | ((cr - EMO_ONES) & ~cr) | w) &
+            EMO_TOPS) != 0;
+}
+
+/* The length of the line at s[0..n), up to its first LF or CR; *odd is set
+ * if it holds a NUL or a byte above 0x7f, which the caller then looks at
+ * closely. Words without such bytes are passed over whole. */
+static size_t line_length(const unsigned char *s, size_t n, int *odd)
+{
+    size_t i = 0;
+    int o = 0;
+    while (i < n) {
+        if (n - i >= 8) {
+            uint64_t w;
+            memcpy(&w, s + i, 8);
+            if (!word_has_odd_byte(w)) {
+                i += 8;
+                continue;
+            }
+        }
+        for (size_t stop = n - i >= 8 ? i + 8 : n; i < stop; i++) {
+            unsigned c = s[i];
+            if (c == '\n' || c == '\r') {
+                *odd = o;
+                return i;
+            }
+            o |= c == 0 || c > 0x7f;
+        }
+    }
+    *odd = o;
+    return n;
+}
+
+int emo_lines_next(emo_lines *r, char *err, size_t errcap)
+{
+    while (r->pos < r->len) {
+        size_t start = r->pos;
+        int odd;
+        size_t n = line_length((const unsigned char *)r->data + start, r->len - start, &odd);
+        size_t end = start + n;
+        /* advance past the line ending: LF, CRLF or CR */
+        r->pos = end;
+        if (r->pos < r->len && r->data[r->pos] == '\r')
+            r->pos++;
+        if (r->pos < r->len && r->data[r->pos] == '\n' &&
+            (r->pos == end || r->data[r->pos - 1] == '\r'))
+            r->pos++;
+        r->line++;
+        if (n > EMO_MAX_LINE)
+            return emo_err(err, errcap, EMOLIP_ERR_LIMIT,
+                           "%s:%d: line longer than %d bytes", r->source, r->line,
+                           EMO_MAX_LINE);
+        if (odd && memchr(r->data + start, '\0', n))
+            return emo_err(err, errcap, EMOLIP_ERR_PARSE,
+                           "%s:%d: NUL byte: not a text file", r->source, r->line);
+        if (odd && !utf8_valid((const unsigned char *)r->data + start, n))
+            return emo_err(err, errcap, EMOLIP_ERR_PARSE,
+                           "%s:%d: invalid UTF-8 (convert the file from Latin-1?)",
+                           r->source, r->line);
+        memcpy(r->buf, r->data + start, n);
+        r->buf[n] = '\0';
+        char *hash = strchr(r->buf, '#');
+        if (hash)
+            *hash = '\0';
+        r->ntok = 0;
+        r->plain = 0;
+        char *p = r->buf;
+        for (;;) {
+            while (*p == ' ' || *p == '\t')
+                p++;
+            if (!*p)
+                break;
+            if (r->ntok == EMO_MAX_TOKENS)
+                return emo_err(err, errcap, EMOLIP_ERR_LIMIT,
+                               "%s:%d: more than %d fields on a line", r->source,
+                               r->line, EMO_MAX_TOKENS);
+            int i = r->ntok++;
+            r->tok[i] = p;
+            /* the number a token starts with is the token's if a blank or
+             * the end follows it */
+            size_t k = plain_decimal((const unsigned char *)p, NULL, &r->num[i]);
+            p += k;
+            if (k > 0 && (*p == ' ' || *p == '\t' || !*p))
+                r->plain |= (uint64_t)1 << i;
+            /* a byte above ' ' (most of them) is a token's; below, ' ',
+             * a tab or the NUL ends it */
+            while ((unsigned char)*p > ' ' || (*p && *p != ' ' && *p != '\t'))
+                p++;
+            if (*p)
+                *p++ = '\0';
+        }
+        if (r->ntok > 0)
+            return 1;
+    }
+    return 0;
+}
+
+size_t emo_plain_decimal(const char *s, size_t n, double *out)
+{
+    const unsigned char *p = (const unsigned char *)s;
+    return plain_decimal(p, p + n, out);
 }
 
 int emo_parse_double(const char *s, double *out)
 {
     if (!s || !*s)
         return -1;
-    size_t n = strlen(s);
     double v;
-    if (emo_plain_decimal(s, n, &v) == n) {
+    size_t n = plain_decimal((const unsigned char *)s, NULL, &v);
+    if (n > 0 && s[n] == '\0') {
         *out = v;
         return 0; /* the usual case, at a fraction of strtod's cost */
     }
