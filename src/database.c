@@ -196,19 +196,30 @@ static int number(db_parser *p, int i, const range *rg, double *out,
 /* "source:line: message" for the current line (emo_fail). */
 #define fail(p, status, ...) emo_fail(&(p)->r, (p)->err, (p)->errcap, status, __VA_ARGS__)
 
+/* Token i of the current line as a number in rg: 1 with *out set, or 0
+ * (number says why). */
+static int number_in(const db_parser *p, int i, const range *rg, double *out)
+{
+    double v;
+    if (emo_lines_number(&p->r, i, &v) != 0 || !in_range(v, rg))
+        return 0;
+    *out = v;
+    return 1;
+}
+
 /* Parses token i of the current line as a number in rg. what describes the
  * number for the error message, as a printf format and its arguments; it is
- * formatted only when there is an error. */
+ * formatted only when there is an error. Where an argument of what costs
+ * something to make (the name of a block), the caller asks number_in first
+ * and number only for the message. */
 static int number(db_parser *p, int i, const range *rg, double *out,
                   const char *what, ...)
 {
+    if (number_in(p, i, rg, out))
+        return 0;
     const char *tok = p->r.tok[i];
     double v;
-    int bad = emo_lines_number(&p->r, i, &v) != 0;
-    if (!bad && in_range(v, rg)) {
-        *out = v;
-        return 0;
-    }
+    int bad = emo_parse_double(tok, &v) != 0;
     char desc[256];
     va_list ap;
     va_start(ap, what);
@@ -288,7 +299,10 @@ static const char *found_text(const char *next, char *buf, size_t cap)
     return buf;
 }
 
-/* Names the open (or last) block in messages: "joy, vowel 'a' stressed". */
+/* Names the open (or last) block in messages: "joy, vowel 'a' stressed";
+ * made only for a message (a snprintf for every parameter line cost more
+ * than the rest of reading it), into BLOCK_NAME_MAX bytes. */
+#define BLOCK_NAME_MAX 128
 static const char *block_name(const db_parser *p, char *buf, size_t cap)
 {
     const emo_viseme *vis = &p->db->vis[p->block_viseme];
@@ -911,12 +925,20 @@ static int block_viseme(db_parser *p, int kind, int *out)
 }
 
 /* Opens the block of viseme v in slot (the stress of a vowel; 0 for a
- * consonant, whose one block covers every context). */
-static int open_block(db_parser *p, int v, int slot, const char *what)
+ * consonant, whose one block covers every context), on the line that
+ * begins it. */
+static int open_block(db_parser *p, int v, int slot)
 {
-    if (p->block_line[v][slot])
+    if (p->block_line[v][slot]) {
+        const emo_lines *r = &p->r;
+        char what[96];
+        if (p->db->vis[v].kind == EMOLIP_KIND_VOWEL)
+            snprintf(what, sizeof what, "vowel '%s' %s", r->tok[1], r->tok[2]);
+        else
+            snprintf(what, sizeof what, "consonant '%s'", r->tok[1]);
         return fail(p, EMOLIP_ERR_PARSE, "%s, %s given twice (first at line %d)",
                     emolip_emotion_id_name(p->emotion), what, p->block_line[v][slot]);
+    }
     p->block_line[v][slot] = p->r.line;
     p->block_viseme = v;
     p->block_slot = slot;
@@ -944,11 +966,11 @@ static int parse_vowel_block(db_parser *p)
         return fail(p, EMOLIP_ERR_PARSE,
                     "vowel '%s': expected 'stressed' or 'unstressed', found '%s'",
                     r->tok[1], r->tok[2]);
-    char what[96];
-    snprintf(what, sizeof what, "vowel '%s' %s", r->tok[1], r->tok[2]);
     double duration;
-    if ((rc = number(p, 3, &R_DURATION, &duration, "%s duration", what)) != 0 ||
-        (rc = open_block(p, v, stress, what)) != 0)
+    if (!number_in(p, 3, &R_DURATION, &duration))
+        return number(p, 3, &R_DURATION, &duration, "vowel '%s' %s duration", r->tok[1],
+                      r->tok[2]);
+    if ((rc = open_block(p, v, stress)) != 0)
         return rc;
     *emo_db_dur(p->db, p->emotion, v, stress) = duration;
     return 0;
@@ -964,11 +986,10 @@ static int parse_consonant_block(db_parser *p)
     int v, rc = block_viseme(p, EMOLIP_KIND_CONSONANT, &v);
     if (rc)
         return rc;
-    char what[96];
-    snprintf(what, sizeof what, "consonant '%s'", r->tok[1]);
     double duration;
-    if ((rc = number(p, 2, &R_DURATION, &duration, "%s duration", what)) != 0 ||
-        (rc = open_block(p, v, 0, what)) != 0)
+    if (!number_in(p, 2, &R_DURATION, &duration))
+        return number(p, 2, &R_DURATION, &duration, "consonant '%s' duration", r->tok[1]);
+    if ((rc = open_block(p, v, 0)) != 0)
         return rc;
     /* one recording per consonant: its duration serves every context */
     for (int c = 0; c < p->db->ncontexts; c++)
@@ -978,19 +999,23 @@ static int parse_consonant_block(db_parser *p)
 
 /* "PARAM t1 P1 P2 P3": P1 at t1, P2 halfway from the start to t1, P3
  * halfway from t1 to the end (the model's section 2). */
-static int vowel_targets(db_parser *p, int lip, const char *block)
+static int vowel_targets(db_parser *p, int lip)
 {
     emo_lines *r = &p->r;
     const char *param = r->tok[0];
+    char block[BLOCK_NAME_MAX];
     if (r->ntok != 5)
         return fail(p, EMOLIP_ERR_PARSE, "%s: %s: expected t1 P1 P2 P3, found %d number%s",
-                    block, param, r->ntok - 1, PLURAL(r->ntok - 1));
+                    block_name(p, block, sizeof block), param, r->ntok - 1,
+                    PLURAL(r->ntok - 1));
     double t1, value[3];
-    int rc = number(p, 1, &R_APEX, &t1, "%s: %s t1", block, param);
-    for (int k = 0; k < 3 && rc == 0; k++)
-        rc = number(p, 2 + k, &R_MM, &value[k], "%s: %s P%d", block, param, k + 1);
-    if (rc)
-        return rc;
+    if (!number_in(p, 1, &R_APEX, &t1))
+        return number(p, 1, &R_APEX, &t1, "%s: %s t1", block_name(p, block, sizeof block),
+                      param);
+    for (int k = 0; k < 3; k++)
+        if (!number_in(p, 2 + k, &R_MM, &value[k]))
+            return number(p, 2 + k, &R_MM, &value[k], "%s: %s P%d",
+                          block_name(p, block, sizeof block), param, k + 1);
     const double time[3] = {t1, t1 / 2.0, (1.0 + t1) / 2.0};
     for (int k = 0; k < 3; k++) {
         emo_point *pt = emo_db_point(p->db, p->emotion, p->block_viseme,
@@ -1002,25 +1027,26 @@ static int vowel_targets(db_parser *p, int lip, const char *block)
 }
 
 /* "PARAM" and a "time value" pair per context, in the order of contexts. */
-static int consonant_targets(db_parser *p, int lip, const char *block)
+static int consonant_targets(db_parser *p, int lip)
 {
     emo_lines *r = &p->r;
     const emolip_db *db = p->db;
     const char *param = r->tok[0];
+    char block[BLOCK_NAME_MAX];
     if (r->ntok != 1 + 2 * db->ncontexts)
         return fail(p, EMOLIP_ERR_PARSE,
                     "%s: %s: expected a time and a value for each of the %d "
-                    "contexts (%d numbers), found %d", block, param, db->ncontexts,
-                    2 * db->ncontexts, r->ntok - 1);
+                    "contexts (%d numbers), found %d", block_name(p, block, sizeof block),
+                    param, db->ncontexts, 2 * db->ncontexts, r->ntok - 1);
     for (int c = 0; c < db->ncontexts; c++) {
         const char *ctx = db->vis[db->context_viseme[c]].name;
         double time, value;
-        int rc;
-        if ((rc = number(p, 1 + 2 * c, &R_UNIT, &time, "%s: %s time in context '%s'",
-                         block, param, ctx)) != 0 ||
-            (rc = number(p, 2 + 2 * c, &R_MM, &value, "%s: %s value in context '%s'",
-                         block, param, ctx)) != 0)
-            return rc;
+        if (!number_in(p, 1 + 2 * c, &R_UNIT, &time))
+            return number(p, 1 + 2 * c, &R_UNIT, &time, "%s: %s time in context '%s'",
+                          block_name(p, block, sizeof block), param, ctx);
+        if (!number_in(p, 2 + 2 * c, &R_MM, &value))
+            return number(p, 2 + 2 * c, &R_MM, &value, "%s: %s value in context '%s'",
+                          block_name(p, block, sizeof block), param, ctx);
         emo_point *pt = emo_db_point(db, p->emotion, p->block_viseme, c, lip, 0);
         pt->time = time;
         pt->value = value;
@@ -1031,7 +1057,7 @@ static int consonant_targets(db_parser *p, int lip, const char *block)
 static int parse_lip_line(db_parser *p, int lip)
 {
     const char *param = p->r.tok[0];
-    char block[128];
+    char block[BLOCK_NAME_MAX];
     if (!block_open(p)) {
         if (p->block_viseme >= 0)
             return fail(p, EMOLIP_ERR_PARSE,
@@ -1040,13 +1066,12 @@ static int parse_lip_line(db_parser *p, int lip)
         return fail(p, EMOLIP_ERR_PARSE,
                     "parameter line '%s' outside a vowel or consonant block", param);
     }
-    block_name(p, block, sizeof block);
     if (p->block_lips & BIT(lip))
-        return fail(p, EMOLIP_ERR_PARSE, "%s: parameter line %s given twice", block,
-                    param);
+        return fail(p, EMOLIP_ERR_PARSE, "%s: parameter line %s given twice",
+                    block_name(p, block, sizeof block), param);
     int rc = p->db->vis[p->block_viseme].kind == EMOLIP_KIND_VOWEL
-                 ? vowel_targets(p, lip, block)
-                 : consonant_targets(p, lip, block);
+                 ? vowel_targets(p, lip)
+                 : consonant_targets(p, lip);
     if (rc)
         return rc;
     p->block_lips |= BIT(lip);

@@ -59,8 +59,14 @@ size_t emolip_lookup_size(void) { return sizeof(emolip_lookup); }
 int emo_lip_parse(const char *s)
 {
     if (s)
-        for (int p = 0; p < EMO_NL; p++)
-            if (strcmp(s, lip_names[p]) == 0)
+        for (int p = 0; p < EMO_NL; p++) {
+            /* names of three bytes at most: compared here, not by a call
+             * (a database asks for every line) */
+            const char *a = s, *b = lip_names[p];
+            while (*a && *a == *b)
+                a++, b++;
+            if (*a == *b)
                 return p;
+        }
     return -1;
 }
