@@ -181,16 +181,24 @@ static int once(parser *p, int *seen_line)
     return EMOLIP_OK;
 }
 
+/* Whether the first word of a line is a directive's (asked of every line:
+ * a word whose first byte is no directive's is passed without a call). */
+static int is_directive(const char *kw)
+{
+    static const char *const words[] = {"emolip-lang", "name",    "phoneset", "fold-case",
+                                        "strip-stress", "default", "marks",    "alias"};
+    for (size_t i = 0; i < sizeof words / sizeof words[0]; i++)
+        if (kw[0] == words[i][0] && strcmp(kw, words[i]) == 0)
+            return 1;
+    return 0;
+}
+
 /* A header line. Returns 1 if the line is not a directive (an entry). */
 static int parse_directive(parser *p)
 {
     const char *kw = p->r.tok[0];
     int rc;
-    int is_directive = strcmp(kw, "emolip-lang") == 0 || strcmp(kw, "name") == 0 ||
-                       strcmp(kw, "phoneset") == 0 || strcmp(kw, "fold-case") == 0 ||
-                       strcmp(kw, "strip-stress") == 0 || strcmp(kw, "default") == 0 ||
-                       strcmp(kw, "marks") == 0 || strcmp(kw, "alias") == 0;
-    if (!is_directive)
+    if (!is_directive(kw))
         return 1;
     if (p->version < 2 && (strcmp(kw, "marks") == 0 || strcmp(kw, "alias") == 0))
         return fail(p, EMOLIP_ERR_PARSE,
@@ -392,10 +400,11 @@ static int parse_field(parser *p, emo_entry *e, const char *sym, const char *tok
     size_t klen = (size_t)(eq - tok);
     const char *val = eq + 1;
     int key = -1;
-    for (int k = 0; k < KEY_COUNT_; k++)
-        if (strlen(feature_keys[k].name) == klen &&
-            memcmp(feature_keys[k].name, tok, klen) == 0)
+    for (int k = 0; k < KEY_COUNT_ && key < 0; k++) {
+        const char *name = feature_keys[k].name;
+        if (name[0] == tok[0] && strncmp(name, tok, klen) == 0 && name[klen] == '\0')
             key = k;
+    }
     if (key < 0 || !(feature_keys[key].kinds & (1u << e->kind))) {
         static const char *const expected[] = {
             "a pause takes none",
