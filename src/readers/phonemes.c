@@ -274,24 +274,22 @@ static EMO_NOINLINE int add_refused(rd *r, int why, const char *symbol, size_t n
     }
 }
 
-/* The room the first phoneme makes: one for each line still to read, what
- * a reader of a phoneme a line needs (those that add their phonemes once
- * all is read reserve their own), from 64 to 2^20 (a day of speech). The
- * pages that no phoneme reaches are never touched, and the room doubles
- * when it falls short; so the phonemes of a long file are written once,
+/* The room the first phoneme makes: enough for the rest of the text, as
+ * read by the readers that add a phoneme a line (those that add theirs
+ * once all is read reserve their own), whose lines take four bytes at
+ * least ("0 0", "a 1" or "a<TAB>1" and the LF); from 64 to 2^20 (a day of
+ * speech). Nothing is counted, and the room that no phoneme reaches is
+ * never touched (emolip_phonemes_read gives it back); the room doubles
+ * when it falls short. So the phonemes of a long file are written once,
  * not copied at each doubling. */
 #define FIRST_ROOM_MIN 64
 #define FIRST_ROOM_MAX ((size_t)1 << 20)
 
 static size_t first_room(const rd *r)
 {
-    size_t lines = 1;
-    if (r->p && r->p < r->end)
-        for (const char *q = r->p; lines < FIRST_ROOM_MAX &&
-                                   (q = memchr(q, '\n', (size_t)(r->end - q))) != NULL;
-             q++)
-            lines++;
-    return lines > FIRST_ROOM_MIN ? lines : FIRST_ROOM_MIN;
+    size_t left = r->p && r->p < r->end ? (size_t)(r->end - r->p) : 0;
+    size_t lines = left / 4 + 2; /* and the line being read, and a last without its LF */
+    return lines < FIRST_ROOM_MIN ? FIRST_ROOM_MIN : lines > FIRST_ROOM_MAX ? FIRST_ROOM_MAX : lines;
 }
 
 void rd_reserve(rd *r, size_t n)
@@ -1195,6 +1193,13 @@ EMOLIP_API int emolip_phonemes_read(emolip_phonemes **out, const char *text, siz
     if (rc != EMOLIP_OK) {
         emolip_phonemes_free(p);
         return rc;
+    }
+    if (p->cap > p->n) { /* the room no phoneme took */
+        rd_phone *ph = realloc(p->ph, p->n * sizeof *ph);
+        if (ph) {
+            p->ph = ph;
+            p->cap = p->n;
+        }
     }
     *out = p;
     return EMOLIP_OK;

@@ -18,7 +18,6 @@
 
 #include "../internal.h"
 
-#include <math.h>
 #include <stdint.h>
 
 #define RD_TICKS 10000000LL /* 100 ns a second */
@@ -143,7 +142,7 @@ int rd_level(const char *text, int articulation, double *out);
 static inline int64_t rd_ticks(double value, double ticks_per_unit)
 {
     double t = value * ticks_per_unit;
-    if (!isfinite(t) || t < 0 || t > 1e17)
+    if (!(t >= 0 && t <= 1e17)) /* NaN and the infinities too */
         return -1;
     /* llround(t) without the call: for 0 <= t <= 1e17 the whole part and
      * the fraction t - whole are exact, and a half rounds up */
