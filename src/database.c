@@ -696,7 +696,10 @@ static int parse_group(db_parser *p)
     if (rules->ngroups == EMO_MAX_GROUPS)
         return fail(p, EMOLIP_ERR_LIMIT, "group '%s': more than %d groups", name,
                     EMO_MAX_GROUPS);
-    emo_group group = {0, 0, 0.0, 0.0, ""};
+    emo_group group;
+    /* its padding too: the bytes of a loaded database come from its text
+     * alone, never from the stack (a test compares databases whole) */
+    memset(&group, 0, sizeof group);
     char item[EMO_MAX_NAME], what[64];
     const char *s = r->tok[2];
     while ((rc = list_next(&s, item, sizeof item)) > 0) {
@@ -796,7 +799,11 @@ static int parse_fap(db_parser *p)
     if (rules->nfapmap == EMO_MAX_FAPMAP)
         return fail(p, EMOLIP_ERR_LIMIT, "fap %ld %s: more than %d 'fap' lines", n,
                     param, EMO_MAX_FAPMAP);
-    emo_fapmap map = {(int)n, lip, 0.0, -1};
+    emo_fapmap map;
+    memset(&map, 0, sizeof map); /* its padding too, as a group's */
+    map.fap = (int)n;
+    map.lip = lip;
+    map.unit = -1;
     int rc = number(p, 3, &R_FAP_COEF, &map.coef, "fap %ld %s COEF", n, param);
     if (rc)
         return rc;
