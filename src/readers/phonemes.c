@@ -169,9 +169,18 @@ int rd_whole(const char *s, long long *out)
 {
     if (!s || !*s)
         return -1;
+    /* the usual case: up to 18 digits, which no long long overflows */
+    long long v = 0;
+    size_t k = 0;
+    while (k < 18 && (unsigned)(s[k] - '0') <= 9)
+        v = v * 10 + (s[k++] - '0');
+    if (s[k] == '\0') {
+        *out = v;
+        return 0;
+    }
     char *end;
     errno = 0;
-    long long v = strtoll(s, &end, 10);
+    v = strtoll(s, &end, 10);
     if (*end != '\0' || errno == ERANGE)
         return -1;
     *out = v;
@@ -188,14 +197,6 @@ int rd_is_whole(const char *s)
 {
     long long v;
     return rd_whole(s, &v) == 0;
-}
-
-int64_t rd_ticks(double value, double ticks_per_unit)
-{
-    double t = value * ticks_per_unit;
-    if (!isfinite(t) || t < 0 || t > 1e17)
-        return -1;
-    return (int64_t)llround(t);
 }
 
 /* ---- errors, warnings, phonemes ---- */
@@ -245,45 +246,108 @@ int rd_warn(rd *r, int line, const char *fmt, ...)
 
 int rd_add(rd *r, const char *symbol, int64_t ticks, int line)
 {
-    size_t n = strlen(symbol);
+    return rd_add_n(r, symbol, strlen(symbol), ticks, line);
+}
+
+/* What rd_add_n refuses, said out of its way (its usual case then saves
+ * no registers for a call). */
+enum { ADD_LONG, ADD_CONTROL, ADD_NEGATIVE, ADD_NOMEM, ADD_LATE };
+
+static EMO_NOINLINE int add_refused(rd *r, int why, const char *symbol, size_t n, int line)
+{
+    int shown = n < 40 ? (int)n : 40; /* of the symbol, in messages */
+    switch (why) {
+    case ADD_LONG:
+        return rd_error(r, line, EMOLIP_ERR_PARSE, "phoneme '%.*s...' is longer than %d bytes",
+                        shown, symbol, EMOLIP_MAX_SYMBOL - 1);
+    case ADD_CONTROL:
+        return rd_error(r, line, EMOLIP_ERR_PARSE, "control character in phoneme '%.*s'",
+                        shown, symbol);
+    case ADD_NEGATIVE:
+        return rd_error(r, line, EMOLIP_ERR_PARSE, "negative duration for '%.*s'", shown,
+                        symbol);
+    case ADD_NOMEM:
+        return rd_error(r, 0, EMOLIP_ERR_NOMEM, "out of memory");
+    default:
+        return rd_error(r, line, EMOLIP_ERR_LIMIT, "'%.*s' would end after 1e10 s: no "
+                        "utterance lasts that long", shown, symbol);
+    }
+}
+
+/* The room the first phoneme makes: enough for the rest of the text, as
+ * read by the readers that add a phoneme a line (those that add theirs
+ * once all is read reserve their own), whose lines take four bytes at
+ * least ("0 0", "a 1" or "a<TAB>1" and the LF); from 64 to 2^20 (a day of
+ * speech). Nothing is counted, and the room that no phoneme reaches is
+ * never touched (emolip_phonemes_read gives it back); the room doubles
+ * when it falls short. So the phonemes of a long file are written once,
+ * not copied at each doubling. */
+#define FIRST_ROOM_MIN 64
+#define FIRST_ROOM_MAX ((size_t)1 << 20)
+
+static size_t first_room(const rd *r)
+{
+    size_t left = r->p && r->p < r->end ? (size_t)(r->end - r->p) : 0;
+    size_t lines = left / 4 + 2; /* and the line being read, and a last without its LF */
+    return lines < FIRST_ROOM_MIN ? FIRST_ROOM_MIN : lines > FIRST_ROOM_MAX ? FIRST_ROOM_MAX : lines;
+}
+
+void rd_reserve(rd *r, size_t n)
+{
+    emolip_phonemes *o = r->out;
+    rd_phone *ph = n > o->cap && n <= SIZE_MAX / sizeof *ph ? realloc(o->ph, n * sizeof *ph)
+                                                             : NULL;
+    if (ph) {
+        o->ph = ph;
+        o->cap = n;
+    }
+}
+
+/* rd_add_n of a phoneme for which there is no room yet. */
+static EMO_NOINLINE int add_grown(rd *r, const char *symbol, size_t n, int64_t ticks, int line)
+{
+    emolip_phonemes *o = r->out;
+    size_t cap = o->cap ? o->cap * 2 : first_room(r);
+    rd_phone *ph = realloc(o->ph, cap * sizeof *ph);
+    if (!ph && !o->cap && cap > FIRST_ROOM_MIN) /* no memory for the estimate */
+        ph = malloc((cap = FIRST_ROOM_MIN) * sizeof *ph);
+    if (!ph)
+        return add_refused(r, ADD_NOMEM, symbol, n, line);
+    o->ph = ph;
+    o->cap = cap;
+    return rd_add_n(r, symbol, n, ticks, line);
+}
+
+int rd_add_n(rd *r, const char *symbol, size_t n, int64_t ticks, int line)
+{
     if (n >= EMOLIP_MAX_SYMBOL)
-        return rd_error(r, line, EMOLIP_ERR_PARSE, "phoneme '%.40s...' is longer than %d bytes",
-                        symbol, EMOLIP_MAX_SYMBOL - 1);
+        return add_refused(r, ADD_LONG, symbol, n, line);
     for (size_t i = 0; i < n; i++)
         if ((unsigned char)symbol[i] < 0x20 || symbol[i] == 0x7f)
-            return rd_error(r, line, EMOLIP_ERR_PARSE, "control character in phoneme '%s'",
-                            symbol);
+            return add_refused(r, ADD_CONTROL, symbol, n, line);
     if (ticks < 0)
-        return rd_error(r, line, EMOLIP_ERR_PARSE, "negative duration for '%s'", symbol);
+        return add_refused(r, ADD_NEGATIVE, symbol, n, line);
     emolip_phonemes *o = r->out;
-    if (o->n == o->cap) {
-        size_t cap = o->cap ? o->cap * 2 : 64;
-        rd_phone *ph = realloc(o->ph, cap * sizeof *ph);
-        if (!ph)
-            return rd_error(r, 0, EMOLIP_ERR_NOMEM, "out of memory");
-        o->ph = ph;
-        o->cap = cap;
-    }
-    rd_phone *ph = &o->ph[o->n];
-    int64_t start = o->n ? o->ph[o->n - 1].start + o->ph[o->n - 1].ticks : 0;
+    if (o->n == o->cap)
+        return add_grown(r, symbol, n, ticks, line);
     /* 1e17 ticks (317 years) at most, so that no sum of two overflows */
-    if (ticks > (int64_t)1e17 || start > (int64_t)1e17)
-        return rd_error(r, line, EMOLIP_ERR_LIMIT, "'%s' would end after 1e10 s: no "
-                        "utterance lasts that long", symbol);
-    memcpy(ph->symbol, symbol, n + 1);
-    ph->start = start;
-    ph->ticks = ticks;
+    if (ticks > (int64_t)1e17 || o->end > (int64_t)1e17)
+        return add_refused(r, ADD_LATE, symbol, n, line);
+    rd_phone *ph = &o->ph[o->n];
+    for (size_t i = 0; i < n; i++) /* a symbol is short: a loop costs less than a call */
+        ph->symbol[i] = symbol[i];
+    ph->symbol[n] = '\0';
+    ph->start = o->end;
     ph->line = line;
-    ph->stress = EMOLIP_STRESS_AUTO;
     ph->expr = -1;
+    o->end += ticks;
     o->n++;
     return EMOLIP_OK;
 }
 
 int rd_add_span(rd *r, const char *symbol, int64_t start, int64_t end, int line)
 {
-    emolip_phonemes *o = r->out;
-    int64_t prev = o->n ? o->ph[o->n - 1].start + o->ph[o->n - 1].ticks : 0;
+    int64_t prev = r->out->end;
     int rc;
     if (end < start)
         return rd_error(r, line, EMOLIP_ERR_PARSE, "ends before it starts");
@@ -828,8 +892,7 @@ EMOLIP_API double emolip_phonemes_start(const emolip_phonemes *p, size_t i)
 
 EMOLIP_API double emolip_phonemes_duration(const emolip_phonemes *p, size_t i)
 {
-    const rd_phone *ph = phone_at(p, i);
-    return ph ? (double)ph->ticks / (double)RD_TICKS : 0.0;
+    return phone_at(p, i) ? (double)rd_phone_ticks(p, i) / (double)RD_TICKS : 0.0;
 }
 
 EMOLIP_API int64_t emolip_phonemes_start_ticks(const emolip_phonemes *p, size_t i)
@@ -840,14 +903,13 @@ EMOLIP_API int64_t emolip_phonemes_start_ticks(const emolip_phonemes *p, size_t 
 
 EMOLIP_API int64_t emolip_phonemes_duration_ticks(const emolip_phonemes *p, size_t i)
 {
-    const rd_phone *ph = phone_at(p, i);
-    return ph ? ph->ticks : 0;
+    return phone_at(p, i) ? rd_phone_ticks(p, i) : 0;
 }
 
 EMOLIP_API int emolip_phonemes_stress(const emolip_phonemes *p, size_t i)
 {
-    const rd_phone *ph = phone_at(p, i);
-    return ph ? ph->stress : EMOLIP_STRESS_AUTO;
+    (void)p, (void)i; /* no format read gives one yet */
+    return EMOLIP_STRESS_AUTO;
 }
 
 EMOLIP_API int emolip_phonemes_line(const emolip_phonemes *p, size_t i)
@@ -1011,7 +1073,7 @@ static int check_plausible(rd *r, int seen, int fmt)
     size_t n = 0;
     for (size_t i = 0; i < r->out->n; i++)
         if (r->out->ph[i].symbol[0]) {
-            speech += r->out->ph[i].ticks;
+            speech += rd_phone_ticks(r->out, i);
             n++;
         }
     if (n < 3)
@@ -1097,10 +1159,10 @@ EMOLIP_API int emolip_phonemes_read(emolip_phonemes **out, const char *text, siz
             rc = rd_error(&r, 0, EMOLIP_ERR_PARSE, "no phonemes");
         /* a duration no phoneme has: the file is not what its name says */
         for (size_t i = 0; rc == EMOLIP_OK && i < p->n; i++)
-            if (p->ph[i].ticks > RD_MAX_PHONEME_TICKS)
+            if (rd_phone_ticks(p, i) > RD_MAX_PHONEME_TICKS)
                 rc = rd_error(&r, p->ph[i].line, EMOLIP_ERR_LIMIT,
                               "'%s' would last %.0f s: no phoneme lasts more than 60 s",
-                              p->ph[i].symbol, (double)p->ph[i].ticks / RD_TICKS);
+                              p->ph[i].symbol, (double)rd_phone_ticks(p, i) / RD_TICKS);
         if (rc == EMOLIP_OK)
             rc = check_plausible(&r, seen, fmt);
         /* an option the format has no use for is said, not dropped silently */
@@ -1131,6 +1193,13 @@ EMOLIP_API int emolip_phonemes_read(emolip_phonemes **out, const char *text, siz
     if (rc != EMOLIP_OK) {
         emolip_phonemes_free(p);
         return rc;
+    }
+    if (p->cap > p->n) { /* the room no phoneme took */
+        rd_phone *ph = realloc(p->ph, p->n * sizeof *ph);
+        if (ph) {
+            p->ph = ph;
+            p->cap = p->n;
+        }
     }
     *out = p;
     return EMOLIP_OK;

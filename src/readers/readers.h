@@ -49,11 +49,14 @@ enum rd_format {
     RD_NOT_EMPTY
 };
 
+/* A phoneme read. Phonemes follow each other, each from where the one
+ * before ends (emolip_phonemes.end closes the last), so its start is all
+ * the time a phoneme keeps (rd_phone_ticks); no format read gives a stress
+ * yet. 48 bytes, which a long file touches page by page. */
 typedef struct rd_phone {
     char symbol[EMOLIP_MAX_SYMBOL];
-    int64_t start, ticks;
+    int64_t start;
     int line;
-    int stress;
     int expr; /* index into the expressions, or -1 */
 } rd_phone;
 
@@ -73,6 +76,7 @@ typedef struct rd_warning {
 struct emolip_phonemes {
     rd_phone *ph;
     size_t n, cap;
+    int64_t end; /* of the last phoneme, 0 before the first */
     rd_expr *expr;
     size_t nexpr, exprcap;
     rd_warning *warn;
@@ -110,6 +114,16 @@ int rd_warn(rd *r, int line, const char *fmt, ...) EMO_PRINTF(3, 4);
 /* Appends a phoneme of ticks duration after the last (a symbol of printable
  * bytes that fits EMOLIP_MAX_SYMBOL). */
 int rd_add(rd *r, const char *symbol, int64_t ticks, int line);
+/* Room for n phonemes in all, for a reader that knows how many it adds at
+ * most; if there is no memory for it, rd_add grows the room as it goes. */
+void rd_reserve(rd *r, size_t n);
+/* rd_add of the n bytes at symbol (no NUL among them, none needed after). */
+int rd_add_n(rd *r, const char *symbol, size_t n, int64_t ticks, int line);
+/* Phoneme i lasts until the next starts. */
+static inline int64_t rd_phone_ticks(const emolip_phonemes *o, size_t i)
+{
+    return (i + 1 < o->n ? o->ph[i + 1].start : o->end) - o->ph[i].start;
+}
 /* Appends a phoneme from start to end, with a silence before it when it
  * starts after the last ends; an overlap is an error. */
 int rd_add_span(rd *r, const char *symbol, int64_t start, int64_t end, int line);
@@ -124,8 +138,17 @@ int rd_share(const char *s, double *out);
 int rd_level(const char *text, int articulation, double *out);
 
 /* Seconds (value * ticks_per_unit ticks) to ticks; -1 for a value no
- * utterance has. */
-int64_t rd_ticks(double value, double ticks_per_unit);
+ * utterance has. Inline: the readers call it for every time they read. */
+static inline int64_t rd_ticks(double value, double ticks_per_unit)
+{
+    double t = value * ticks_per_unit;
+    if (!(t >= 0 && t <= 1e17)) /* NaN and the infinities too */
+        return -1;
+    /* llround(t) without the call: for 0 <= t <= 1e17 the whole part and
+     * the fraction t - whole are exact, and a half rounds up */
+    int64_t whole = (int64_t)t;
+    return whole + (t - (double)whole >= 0.5);
+}
 int rd_number(const char *s, double *out); /* decimal only; 0 or -1 */
 int rd_whole(const char *s, long long *out);
 int rd_is_number(const char *s);
