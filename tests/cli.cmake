@@ -8,6 +8,8 @@
 #                 standard input, --wav; reported as skipped without festival
 #   frame_rate    tools/frame_rate.py --check: docs/MODEL.md's table of the
 #                 peaks each frame rate shows is what the program gives
+#   cli_numbers   tests/cli/test_numbers.c: the numbers and JSON strings of
+#                 every text output (util.c, json.c) against printf
 #
 # Both run on the source tree's data (EMOLIP_DATA_DIR), never on an installed
 # copy, so that they test the data they were written against.
@@ -15,6 +17,15 @@
 if(NOT TARGET emolip_cli)
   return()
 endif()
+
+# The program's number and string writers, compiled into a test of their own
+add_executable(test_cli_numbers ${CMAKE_CURRENT_LIST_DIR}/cli/test_numbers.c
+               ${PROJECT_SOURCE_DIR}/src/cli/util.c ${PROJECT_SOURCE_DIR}/src/cli/json.c)
+target_include_directories(test_cli_numbers PRIVATE ${PROJECT_SOURCE_DIR}/src/cli
+                           ${CMAKE_CURRENT_LIST_DIR}/unit)
+target_link_libraries(test_cli_numbers PRIVATE emolip_static m)
+add_test(NAME cli_numbers COMMAND test_cli_numbers)
+set_tests_properties(cli_numbers PROPERTIES LABELS cli)
 
 find_package(Python3 COMPONENTS Interpreter QUIET)
 if(NOT Python3_Interpreter_FOUND)

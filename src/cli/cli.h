@@ -45,6 +45,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <string.h>
 
 #if defined(__GNUC__)
 #define CLI_PRINTF(i, j) __attribute__((format(printf, i, j)))
@@ -120,14 +121,41 @@ const char *cli_display_name(const char *path);
 /* Allocation that reports failure and exits with CLI_EXIT_FAIL. */
 void *cli_xrealloc(void *p, size_t size);
 
-/* x in fixed notation with the given decimals (0..9), rounded half away
- * from zero, independent of the C locale; "-0" is never written. buf holds
- * at least CLI_NUMBER_MAX bytes. Non-finite values are written "nan". */
+/* x in fixed notation with the given decimals (0..9), independent of the
+ * C locale: |x| x 10^decimals (the double product) rounded half away from
+ * zero, as round() does, so that a tie such as 0.125 to 2 decimals gives
+ * 0.13 where printf's "%.2f" gives 0.12; "-0" is never written (printf
+ * writes -0.00 for -0.001). Otherwise printf's digits. buf holds at least
+ * CLI_NUMBER_MAX bytes. Non-finite values are written "nan", scaled values
+ * of 9e18 or more "1e999" or "-1e999". */
 #define CLI_NUMBER_MAX 48
 const char *cli_fixed(char *buf, double x, int decimals);
-/* Appenders for the per-frame loops of the writers, without printf (which
- * cost several times the numbers' own work): cli_fixed's text, a whole
- * number, a text. Memory failures end the program (cli_xrealloc). */
+
+/* Writing into a buffer piece by piece without printf (which costs several
+ * times the numbers' own work) and without a check each piece: the writers'
+ * per-frame and per-phoneme loops make room once for the longest text an
+ * item can take (cli_buf_room: n more bytes and the NUL, or the program
+ * ends), write into it with the cli_put_* functions, each returning where
+ * the next byte goes, and end the text there (cli_buf_done). */
+#define CLI_INT_MAX 21 /* the longest cli_put_int: "-9223372036854775808" */
+char *cli_buf_room(cli_buf *b, size_t n);
+static inline void cli_buf_done(cli_buf *b, char *end)
+{
+    b->len = (size_t)(end - b->data);
+    *end = '\0';
+}
+/* cli_fixed's text (at most CLI_NUMBER_MAX - 1 bytes), a whole number (at
+ * most CLI_INT_MAX - 1), n bytes, a string literal. */
+char *cli_put_fixed(char *p, double x, int decimals);
+char *cli_put_int(char *p, long long v);
+static inline char *cli_put_bytes(char *p, const void *s, size_t n)
+{
+    memcpy(p, s, n);
+    return p + n;
+}
+#define CLI_PUT_TEXT(p, literal) cli_put_bytes((p), "" literal, sizeof(literal) - 1)
+/* Appenders for a few pieces: cli_fixed's text, a whole number, a text.
+ * Memory failures end the program (cli_xrealloc). */
 void cli_buf_fixed(cli_buf *b, double x, int decimals);
 void cli_buf_int(cli_buf *b, long long v);
 void cli_buf_text(cli_buf *b, const char *s);
@@ -160,6 +188,10 @@ int cli_has_suffix(const char *s, const char *suffix);
  * with the given decimals, or null where it has none (JSON has no NaN). */
 void cli_json_string(cli_buf *b, const char *s);
 void cli_json_number(cli_buf *b, double x, int decimals);
+/* The same written at p (cli_buf_room): the string of n bytes takes at most
+ * 6 n + 2 bytes, the number at most CLI_NUMBER_MAX - 1. */
+char *cli_put_json_string(char *p, const char *s, size_t n);
+char *cli_put_json_number(char *p, double x, int decimals);
 
 enum {
     CLI_JSON_NULL,

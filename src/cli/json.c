@@ -14,27 +14,52 @@
 /* ---- writing ---- */
 
 /* '<', '>' and '&' are escaped too: the text may sit in an HTML page's
- * script (the player) and stays valid JSON everywhere. */
+ * script (the player) and stays valid JSON everywhere. The bytes escaped:
+ * 1 for \" and \\, 2 for \u00XX. */
+static const unsigned char json_escape[256] = {
+    2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2,
+    2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2,
+    0, 0, 1, 0, 0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2, 0, 2, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2};
+
+char *cli_put_json_string(char *p, const char *s, size_t n)
+{
+    static const char hex[] = "0123456789abcdef";
+    *p++ = '"';
+    for (const unsigned char *c = (const unsigned char *)s, *end = c + n; c < end; c++) {
+        switch (json_escape[*c]) {
+        case 0: *p++ = (char)*c; break;
+        case 1: *p++ = '\\'; *p++ = (char)*c; break;
+        default:
+            p = CLI_PUT_TEXT(p, "\\u00");
+            *p++ = hex[*c >> 4];
+            *p++ = hex[*c & 15];
+        }
+    }
+    *p++ = '"';
+    return p;
+}
+
 void cli_json_string(cli_buf *b, const char *s)
 {
-    cli_buf_puts(b, "\"");
-    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-        if (*p == '"' || *p == '\\')
-            cli_buf_printf(b, "\\%c", *p);
-        else if (*p < 0x20 || *p == 0x7f || *p == '<' || *p == '>' || *p == '&')
-            cli_buf_printf(b, "\\u%04x", *p);
-        else
-            cli_buf_add(b, p, 1);
-    }
-    cli_buf_puts(b, "\"");
+    size_t n = strlen(s);
+    char *p = cli_buf_room(b, 6 * n + 2);
+    cli_buf_done(b, cli_put_json_string(p, s, n));
+}
+
+char *cli_put_json_number(char *p, double x, int decimals)
+{
+    return isfinite(x) ? cli_put_fixed(p, x, decimals) : CLI_PUT_TEXT(p, "null");
 }
 
 void cli_json_number(cli_buf *b, double x, int decimals)
 {
-    if (isfinite(x))
-        cli_buf_fixed(b, x, decimals);
-    else
-        cli_buf_text(b, "null");
+    char *p = cli_buf_room(b, CLI_NUMBER_MAX);
+    cli_buf_done(b, cli_put_json_number(p, x, decimals));
 }
 
 /* ---- reading ---- */

@@ -406,79 +406,121 @@ int cli_has_suffix(const char *s, const char *suffix)
 
 /* ---- numbers ---- */
 
-const char *cli_fixed(char *buf, double x, int decimals)
+/* "00" to "99": two digits at a time. */
+static const char digit_pairs[201] = "0001020304050607080910111213141516171819"
+                                     "2021222324252627282930313233343536373839"
+                                     "4041424344454647484950515253545556575859"
+                                     "6061626364656667686970717273747576777879"
+                                     "8081828384858687888990919293949596979899";
+
+static inline char *put_pair(char *p, unsigned r)
+{
+    memcpy(p, digit_pairs + 2 * r, 2);
+    return p + 2;
+}
+
+/* The digits of u, without leading zeros: its length first, then the
+ * digits two at a time from the last. */
+static char *put_unsigned(char *p, unsigned long long u)
+{
+    static const unsigned long long pow10[20] = {
+        1ULL, 10ULL, 100ULL, 1000ULL, 10000ULL, 100000ULL, 1000000ULL, 10000000ULL,
+        100000000ULL, 1000000000ULL, 10000000000ULL, 100000000000ULL,
+        1000000000000ULL, 10000000000000ULL, 100000000000000ULL,
+        1000000000000000ULL, 10000000000000000ULL, 100000000000000000ULL,
+        1000000000000000000ULL, 10000000000000000000ULL};
+    if (u < 10) {
+        *p = (char)('0' + (int)u);
+        return p + 1;
+    }
+    if (u < 100)
+        return put_pair(p, (unsigned)u);
+    int n = 3;
+    while (n < 20 && u >= pow10[n])
+        n++;
+    char *end = p + n, *q = end;
+    for (; u >= 100; u /= 100)
+        put_pair(q -= 2, (unsigned)(u % 100));
+    if (u >= 10)
+        put_pair(q - 2, (unsigned)u);
+    else
+        q[-1] = (char)('0' + (int)u);
+    return end;
+}
+
+/* The point and exactly `decimals` digits of f (below 10^decimals): a
+ * constant `decimals` where it is inlined unrolls the loop. */
+static inline char *put_fraction(char *p, uint32_t f, int decimals)
+{
+    *p++ = '.';
+    char *end = p + decimals, *q = end;
+    int i = decimals;
+    for (; i >= 2; i -= 2, f /= 100)
+        put_pair(q -= 2, f % 100);
+    if (i)
+        q[-1] = (char)('0' + (int)f);
+    return end;
+}
+
+/* v / 10^decimals, the point, and the rest in `decimals` digits. */
+static inline char *put_scaled(char *p, unsigned long long v, uint32_t scale, int decimals)
+{
+    unsigned long long whole = v / scale; /* by a constant where inlined */
+    p = put_unsigned(p, whole);
+    return decimals ? put_fraction(p, (uint32_t)(v - whole * scale), decimals) : p;
+}
+
+char *cli_put_fixed(char *p, double x, int decimals)
 {
     static const double scale[10] = {1e0, 1e1, 1e2, 1e3, 1e4,
                                      1e5, 1e6, 1e7, 1e8, 1e9};
-    static const char pairs[201] = "0001020304050607080910111213141516171819"
-                                   "2021222324252627282930313233343536373839"
-                                   "4041424344454647484950515253545556575859"
-                                   "6061626364656667686970717273747576777879"
-                                   "8081828384858687888990919293949596979899";
     if (decimals < 0)
         decimals = 0;
     if (decimals > 9)
         decimals = 9;
-    if (!isfinite(x) || fabs(x) * scale[decimals] >= 9e15) {
-        if (isfinite(x) && fabs(x) * scale[decimals] < 9e18) {
+    double a = fabs(x) * scale[decimals];
+    if (!(a < 9e15)) { /* also NaN */
+        if (isfinite(x) && a < 9e18) {
             /* beyond where the fast rounding below is exact: as printf */
-            snprintf(buf, CLI_NUMBER_MAX, "%.*f", decimals, x);
-            return buf;
+            int n = snprintf(p, CLI_NUMBER_MAX, "%.*f", decimals, x);
+            return p + (n > 0 && n < CLI_NUMBER_MAX ? n : 0);
         }
-        strcpy(buf, isfinite(x) ? (x < 0 ? "-1e999" : "1e999") : "nan");
-        return buf;
+        const char *text = isfinite(x) ? (x < 0 ? "-1e999" : "1e999") : "nan";
+        size_t n = strlen(text);
+        memcpy(p, text, n);
+        return p + n;
     }
     /* |x| * 10^decimals rounded half away from zero, as round() does: the
      * truncation and the fraction it leaves are exact below 2^53 */
-    double a = fabs(x) * scale[decimals];
     unsigned long long v = (unsigned long long)a;
     if (a - (double)v >= 0.5)
         v++;
-    char *p = buf;
-    if (x < 0 && v != 0)
+    if (x < 0 && v != 0) /* never "-0" */
         *p++ = '-';
-    /* the divisions by a constant, which compile to multiplications */
-    unsigned long long ip;
+    /* the writers' usual decimals with their divisions by constants */
     switch (decimals) {
-    case 2: ip = v / 100; break;
-    case 4: ip = v / 10000; break;
-    case 6: ip = v / 1000000; break;
-    default: ip = v / (unsigned long long)scale[decimals]; break;
+    case 6: return put_scaled(p, v, 1000000, 6);
+    case 4: return put_scaled(p, v, 10000, 4);
+    case 2: return put_scaled(p, v, 100, 2);
+    case 0: return put_unsigned(p, v);
+    default: return put_scaled(p, v, (uint32_t)scale[decimals], decimals);
     }
-    unsigned long long fp = v - ip * (unsigned long long)scale[decimals];
-    /* the whole part, two digits at a time from the last */
-    char digits[24];
-    int n = 0;
-    while (ip >= 100) {
-        unsigned r = (unsigned)(ip % 100);
-        ip /= 100;
-        digits[n++] = pairs[2 * r + 1];
-        digits[n++] = pairs[2 * r];
-    }
-    if (ip >= 10) {
-        digits[n++] = pairs[2 * ip + 1];
-        digits[n++] = pairs[2 * ip];
-    } else {
-        digits[n++] = (char)('0' + (int)ip);
-    }
-    while (n)
-        *p++ = digits[--n];
-    if (decimals > 0) {
-        *p++ = '.';
-        int i = decimals;
-        while (i >= 2) {
-            unsigned r = (unsigned)(fp % 100);
-            fp /= 100;
-            i -= 2;
-            p[i] = pairs[2 * r];
-            p[i + 1] = pairs[2 * r + 1];
-        }
-        if (i == 1)
-            p[0] = (char)('0' + (int)fp);
-        p += decimals;
-    }
-    *p = '\0';
+}
+
+const char *cli_fixed(char *buf, double x, int decimals)
+{
+    *cli_put_fixed(buf, x, decimals) = '\0';
     return buf;
+}
+
+char *cli_put_int(char *p, long long v)
+{
+    unsigned long long u = (unsigned long long)v;
+    if (v < 0) {
+        *p++ = '-';
+        u = 0ULL - u;
+    }
+    return put_unsigned(p, u);
 }
 
 int cli_parse_number(const char *s, double *out)
@@ -498,12 +540,11 @@ int cli_parse_number(const char *s, double *out)
     return 0;
 }
 
-/* Room for n more bytes and the NUL, or the program ends. */
-static char *buf_room(cli_buf *b, size_t n)
+char *cli_buf_room(cli_buf *b, size_t n)
 {
-    if (b->cap < b->len + n + 1) {
+    if (b->cap - b->len <= n) { /* len < cap once used: the NUL */
         size_t cap = b->cap ? b->cap : 256;
-        while (cap < b->len + n + 1)
+        while (cap - b->len <= n)
             cap *= 2;
         b->data = cli_xrealloc(b->data, cap);
         b->cap = cap;
@@ -513,32 +554,20 @@ static char *buf_room(cli_buf *b, size_t n)
 
 void cli_buf_fixed(cli_buf *b, double x, int decimals)
 {
-    char *p = buf_room(b, CLI_NUMBER_MAX);
-    cli_fixed(p, x, decimals);
-    b->len += strlen(p);
+    char *p = cli_buf_room(b, CLI_NUMBER_MAX);
+    cli_buf_done(b, cli_put_fixed(p, x, decimals));
 }
 
 void cli_buf_int(cli_buf *b, long long v)
 {
-    char *p = buf_room(b, 24), tmp[24];
-    unsigned long long u = v < 0 ? 0ULL - (unsigned long long)v : (unsigned long long)v;
-    int n = 0;
-    do {
-        tmp[n++] = (char)('0' + (int)(u % 10));
-        u /= 10;
-    } while (u);
-    if (v < 0)
-        *p++ = '-', b->len++;
-    b->len += (size_t)n;
-    while (n)
-        *p++ = tmp[--n];
-    *p = '\0';
+    char *p = cli_buf_room(b, CLI_INT_MAX);
+    cli_buf_done(b, cli_put_int(p, v));
 }
 
 void cli_buf_text(cli_buf *b, const char *s)
 {
     size_t n = strlen(s);
-    memcpy(buf_room(b, n), s, n + 1);
+    memcpy(cli_buf_room(b, n), s, n + 1);
     b->len += n;
 }
 
