@@ -719,6 +719,7 @@ typedef struct cli_output {
     const char *language; /* the table's name for the JSON header, when a run
                              chose another than the engine's (or NULL) */
     struct cli_rigout *rig; /* the rig formats' state (rigout.c) */
+    struct cli_jsonout *json; /* the JSON format's keys and buffer (output.c) */
 } cli_output;
 
 int cli_output_format(const cli_opts *o); /* --format, else from -o */

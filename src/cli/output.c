@@ -324,159 +324,273 @@ static int json_begin(cli_output *out)
     return rc;
 }
 
-static void json_frame(cli_buf *b, const emolip_frame *f)
+/* A key written once a frame or a phoneme ("\"JAW\": ", "\"51\": "), made
+ * once from the library's names and padded to a fixed size, so that it is
+ * copied in one move (what lies past its length is written over by what
+ * follows). */
+#define JSON_KEY 16
+typedef struct json_key {
+    char text[JSON_KEY];
+    size_t len;
+} json_key;
+
+/* The JSON format's state: the keys, and the buffer every frame batch and
+ * phoneme is written into. */
+struct cli_jsonout {
+    cli_buf text;
+    json_key lip[EMOLIP_NLIPS];
+    json_key fap[EMOLIP_NFAPS];
+    json_key emotion[EMOLIP_NEMOTIONS];
+};
+
+static void json_key_make(json_key *k, const char *name)
 {
-    /* once a frame: appended piece by piece, without printf */
-    cli_buf_text(b, "{\"index\": ");
-    cli_buf_int(b, f->index);
-    cli_buf_text(b, ", \"time\": ");
-    cli_json_number(b, f->time, 6);
-    cli_buf_text(b, ", \"phoneme\": ");
-    cli_buf_int(b, f->phoneme);
-    cli_buf_text(b, ", \"lip\": {");
-    for (int p = 0; p < EMOLIP_NLIPS; p++) {
-        cli_buf_text(b, p ? ", \"" : "\"");
-        cli_buf_text(b, emolip_lip_name(p));
-        cli_buf_text(b, "\": ");
-        cli_json_number(b, f->lip[p], 6);
+    size_t n = strlen(name);
+    if (n > JSON_KEY - 4) /* the library's names are a few letters */
+        n = JSON_KEY - 4;
+    k->text[0] = '"';
+    memcpy(k->text + 1, name, n);
+    memcpy(k->text + 1 + n, "\": ", 3);
+    k->len = n + 4;
+}
+
+static inline char *json_key_put(char *p, const json_key *k)
+{
+    memcpy(p, k->text, JSON_KEY);
+    return p + k->len;
+}
+
+static struct cli_jsonout *json_state(cli_output *out)
+{
+    if (out->json)
+        return out->json;
+    struct cli_jsonout *j = cli_xrealloc(NULL, sizeof *j);
+    memset(j, 0, sizeof *j);
+    char num[CLI_INT_MAX + 1];
+    for (int p = 0; p < EMOLIP_NLIPS; p++)
+        json_key_make(&j->lip[p], emolip_lip_name(p));
+    for (int i = 0; i < EMOLIP_NFAPS; i++) {
+        *cli_put_int(num, i + 1) = '\0';
+        json_key_make(&j->fap[i], num);
     }
-    cli_buf_text(b, "}, \"fap\": {");
+    for (int e = 0; e < EMOLIP_NEMOTIONS; e++)
+        json_key_make(&j->emotion[e], emolip_emotion_id_name(e));
+    return out->json = j;
+}
+
+static void json_free(cli_output *out)
+{
+    if (out->json)
+        cli_buf_free(&out->json->text);
+    free(out->json);
+    out->json = NULL;
+}
+
+/* Room for a number or a key with the separators around it. */
+#define JSON_NUMBER (4 + CLI_NUMBER_MAX)
+#define JSON_KEYED (4 + JSON_KEY)
+
+/* The longest frame: its punctuation and keys, a number for the time and
+ * each lip, a whole number for the index, the phoneme and each FAP. */
+#define JSON_FRAME_MAX                                                          \
+    (96 + 2 * CLI_INT_MAX + JSON_NUMBER + EMOLIP_NLIPS * (JSON_KEYED + JSON_NUMBER) + \
+     EMOLIP_NFAPS * (JSON_KEYED + CLI_INT_MAX))
+
+static char *json_frame(char *p, const struct cli_jsonout *j, const emolip_frame *f)
+{
+    p = CLI_PUT_TEXT(p, "{\"index\": ");
+    p = cli_put_int(p, f->index);
+    p = CLI_PUT_TEXT(p, ", \"time\": ");
+    p = cli_put_json_number(p, f->time, 6);
+    p = CLI_PUT_TEXT(p, ", \"phoneme\": ");
+    p = cli_put_int(p, f->phoneme);
+    p = CLI_PUT_TEXT(p, ", \"lip\": {");
+    for (int l = 0; l < EMOLIP_NLIPS; l++) {
+        if (l)
+            p = CLI_PUT_TEXT(p, ", ");
+        p = json_key_put(p, &j->lip[l]);
+        p = cli_put_json_number(p, f->lip[l], 6);
+    }
+    p = CLI_PUT_TEXT(p, "}, \"fap\": {");
     int first = 1;
     for (int i = 0; i < EMOLIP_NFAPS; i++)
         if (f->mask[i]) {
-            cli_buf_text(b, first ? "\"" : ", \"");
-            cli_buf_int(b, i + 1);
-            cli_buf_text(b, "\": ");
-            cli_buf_int(b, f->fap[i]);
+            if (!first)
+                p = CLI_PUT_TEXT(p, ", ");
+            p = json_key_put(p, &j->fap[i]);
+            p = cli_put_int(p, f->fap[i]);
             first = 0;
         }
-    cli_buf_text(b, "}}");
+    return CLI_PUT_TEXT(p, "}}");
 }
 
 static int json_frames(cli_output *out, const emolip_frame *f, size_t n)
 {
-    cli_buf b = {0};
+    struct cli_jsonout *j = json_state(out);
     for (size_t i = 0; i < n; i++) {
-        cli_buf_puts(&b, out->nframes ? ",\n" : "\n");
-        json_frame(&b, &f[i]);
+        char *p = cli_buf_room(&j->text, JSON_FRAME_MAX);
+        p = out->nframes ? CLI_PUT_TEXT(p, ",\n") : CLI_PUT_TEXT(p, "\n");
+        cli_buf_done(&j->text, json_frame(p, j, &f[i]));
         out->nframes++;
     }
-    int rc = put_buf(out, out->out, &b);
-    cli_buf_free(&b);
-    return rc;
+    return put_buf(out, out->out, &j->text);
 }
 
-static void json_viseme_list(cli_buf *b, const cli_output *out,
-                             const int32_t *v, int n)
+/* The longest phoneme but for its strings: its punctuation and keys (1024
+ * bytes hold them), a whole number for the index and the change, and a
+ * number for the times, every k, rate and qualifier, the blend's matrix and
+ * every target point. The strings (symbol, visemes, emotion) take at most
+ * 6 bytes each of theirs (json_strings). */
+#define JSON_PHONEME_MAX                                                        \
+    (1024 + 2 * CLI_INT_MAX +                                                   \
+     JSON_NUMBER * (9 + EMOLIP_NLIPS * (1 + EMOLIP_NEMOTIONS + 2 * EMOLIP_MAX_TARGETS)) + \
+     JSON_KEYED * (2 * EMOLIP_NLIPS + EMOLIP_NEMOTIONS))
+
+static size_t json_string_room(const char *s) { return 6 * strlen(s) + 4; }
+
+static size_t json_visemes_room(const cli_output *out, const int32_t *v, int n)
 {
-    cli_buf_puts(b, "[");
+    size_t room = 2;
+    for (int i = 0; i < n; i++)
+        room += v[i] < 0 ? 6 : json_string_room(viseme_name(out, v[i]));
+    return room;
+}
+
+static char *json_visemes(char *p, const cli_output *out, const int32_t *v, int n)
+{
+    *p++ = '[';
     for (int i = 0; i < n; i++) {
         if (i)
-            cli_buf_puts(b, ", ");
-        if (v[i] < 0)
-            cli_buf_puts(b, "null");
-        else
-            cli_json_string(b, viseme_name(out, v[i]));
+            p = CLI_PUT_TEXT(p, ", ");
+        if (v[i] < 0) {
+            p = CLI_PUT_TEXT(p, "null");
+        } else {
+            const char *name = viseme_name(out, v[i]);
+            p = cli_put_json_string(p, name, strlen(name));
+        }
     }
-    cli_buf_puts(b, "]");
+    *p++ = ']';
+    return p;
 }
 
 /* What the phoneme was given ("emotion", "intensity", "tension",
  * "articulation": the fields the JSON phoneme input reads back), and
  * inside a transition the blend its targets used. */
-static void json_expression(cli_buf *b, const cli_phoneme_more *more)
+static char *json_expression(char *p, const struct cli_jsonout *j,
+                             const cli_phoneme_more *more)
 {
     if (more->given) {
         const cli_expr *x = more->given;
-        cli_buf_puts(b, ", \"emotion\": ");
-        cli_json_string(b, x->emotion);
-        cli_buf_puts(b, ", \"intensity\": ");
-        cli_json_number(b, x->intensity, 4);
-        cli_buf_puts(b, ", \"tension\": ");
-        cli_json_number(b, x->tension, 4);
-        cli_buf_puts(b, ", \"articulation\": ");
-        cli_json_number(b, x->articulation, 4);
+        p = CLI_PUT_TEXT(p, ", \"emotion\": ");
+        p = cli_put_json_string(p, x->emotion, strlen(x->emotion));
+        p = CLI_PUT_TEXT(p, ", \"intensity\": ");
+        p = cli_put_json_number(p, x->intensity, 4);
+        p = CLI_PUT_TEXT(p, ", \"tension\": ");
+        p = cli_put_json_number(p, x->tension, 4);
+        p = CLI_PUT_TEXT(p, ", \"articulation\": ");
+        p = cli_put_json_number(p, x->articulation, 4);
     }
     const emolip_phoneme_settings *u = more->used;
     if (!u || u->weight >= 1.0)
-        return;
-    cli_buf_printf(b, ", \"blend\": {\"change\": %lld, \"weight\": ",
-                   (long long)u->change);
-    cli_json_number(b, u->weight, 6);
-    cli_buf_puts(b, ", \"emotion\": {");
+        return p;
+    p = CLI_PUT_TEXT(p, ", \"blend\": {\"change\": ");
+    p = cli_put_int(p, u->change);
+    p = CLI_PUT_TEXT(p, ", \"weight\": ");
+    p = cli_put_json_number(p, u->weight, 6);
+    p = CLI_PUT_TEXT(p, ", \"emotion\": {");
     int first = 1;
     for (int e = 0; e < EMOLIP_NEMOTIONS; e++) {
         int used = 0;
-        for (int p = 0; p < EMOLIP_NLIPS; p++)
-            used |= u->emotion[e][p] != 0.0;
+        for (int l = 0; l < EMOLIP_NLIPS; l++)
+            used |= u->emotion[e][l] != 0.0;
         if (!used)
             continue;
-        cli_buf_printf(b, "%s\"%s\": [", first ? "" : ", ", emolip_emotion_id_name(e));
-        for (int p = 0; p < EMOLIP_NLIPS; p++) {
-            cli_buf_puts(b, p ? ", " : "");
-            cli_json_number(b, u->emotion[e][p], 6);
+        if (!first)
+            p = CLI_PUT_TEXT(p, ", ");
+        p = json_key_put(p, &j->emotion[e]);
+        *p++ = '[';
+        for (int l = 0; l < EMOLIP_NLIPS; l++) {
+            if (l)
+                p = CLI_PUT_TEXT(p, ", ");
+            p = cli_put_json_number(p, u->emotion[e][l], 6);
         }
-        cli_buf_puts(b, "]");
+        *p++ = ']';
         first = 0;
     }
-    cli_buf_puts(b, "}, \"tension\": ");
-    cli_json_number(b, u->tension, 6);
-    cli_buf_puts(b, ", \"articulation\": ");
-    cli_json_number(b, u->articulation, 6);
-    cli_buf_puts(b, "}");
+    p = CLI_PUT_TEXT(p, "}, \"tension\": ");
+    p = cli_put_json_number(p, u->tension, 6);
+    p = CLI_PUT_TEXT(p, ", \"articulation\": ");
+    p = cli_put_json_number(p, u->articulation, 6);
+    return CLI_PUT_TEXT(p, "}");
 }
 
-static void json_phoneme(cli_buf *b, const cli_output *out,
-                         const emolip_phoneme_info *pi, const cli_phoneme_more *more)
+static char *json_phoneme(char *p, const cli_output *out, const struct cli_jsonout *j,
+                          const emolip_phoneme_info *pi, const cli_phoneme_more *more)
 {
-    cli_buf_printf(b, "{\"index\": %lld, \"symbol\": ", (long long)pi->index);
-    cli_json_string(b, pi->symbol);
-    cli_buf_puts(b, ", \"start\": ");
-    cli_json_number(b, pi->start, 6);
-    cli_buf_puts(b, ", \"duration\": ");
-    cli_json_number(b, pi->duration, 6);
-    cli_buf_printf(b, ", \"kind\": \"%s\", \"source\": \"%s\", \"visemes\": ",
-                   kind_name(pi->kind), source_name(pi->source));
-    json_viseme_list(b, out, pi->viseme, pi->nvisemes);
-    cli_buf_printf(b, ", \"stressed\": %s", pi->stressed ? "true" : "false");
+    p = CLI_PUT_TEXT(p, "{\"index\": ");
+    p = cli_put_int(p, pi->index);
+    p = CLI_PUT_TEXT(p, ", \"symbol\": ");
+    p = cli_put_json_string(p, pi->symbol, strlen(pi->symbol));
+    p = CLI_PUT_TEXT(p, ", \"start\": ");
+    p = cli_put_json_number(p, pi->start, 6);
+    p = CLI_PUT_TEXT(p, ", \"duration\": ");
+    p = cli_put_json_number(p, pi->duration, 6);
+    p = CLI_PUT_TEXT(p, ", \"kind\": \"");
+    const char *kind = kind_name(pi->kind), *source = source_name(pi->source);
+    p = cli_put_bytes(p, kind, strlen(kind));
+    p = CLI_PUT_TEXT(p, "\", \"source\": \"");
+    p = cli_put_bytes(p, source, strlen(source));
+    p = CLI_PUT_TEXT(p, "\", \"visemes\": ");
+    p = json_visemes(p, out, pi->viseme, pi->nvisemes);
+    p = pi->stressed ? CLI_PUT_TEXT(p, ", \"stressed\": true")
+                     : CLI_PUT_TEXT(p, ", \"stressed\": false");
     if (pi->kind == EMOLIP_KIND_CONSONANT) {
-        cli_buf_puts(b, ", \"context\": ");
-        json_viseme_list(b, out, pi->context, 2);
-        cli_buf_puts(b, ", \"k\": {");
-        for (int p = 0; p < EMOLIP_NLIPS; p++) {
-            cli_buf_printf(b, "%s\"%s\": ", p ? ", " : "", emolip_lip_name(p));
-            cli_json_number(b, pi->k[p], 6);
+        p = CLI_PUT_TEXT(p, ", \"context\": ");
+        p = json_visemes(p, out, pi->context, 2);
+        p = CLI_PUT_TEXT(p, ", \"k\": {");
+        for (int l = 0; l < EMOLIP_NLIPS; l++) {
+            if (l)
+                p = CLI_PUT_TEXT(p, ", ");
+            p = json_key_put(p, &j->lip[l]);
+            p = cli_put_json_number(p, pi->k[l], 6);
         }
-        cli_buf_puts(b, "}");
+        *p++ = '}';
     }
-    cli_buf_puts(b, ", \"rate_factor\": ");
-    cli_json_number(b, pi->rate_factor, 6);
-    json_expression(b, more);
-    cli_buf_puts(b, ", \"targets\": {");
-    for (int p = 0; p < EMOLIP_NLIPS; p++) {
-        cli_buf_printf(b, "%s\"%s\": [", p ? ", " : "", emolip_lip_name(p));
-        for (int j = 0; j < pi->ntargets && j < EMOLIP_MAX_TARGETS; j++) {
-            cli_buf_puts(b, j ? ", [" : "[");
-            cli_json_number(b, pi->target_time[p][j], 6);
-            cli_buf_puts(b, ", ");
-            cli_json_number(b, pi->target_value[p][j], 6);
-            cli_buf_puts(b, "]");
+    p = CLI_PUT_TEXT(p, ", \"rate_factor\": ");
+    p = cli_put_json_number(p, pi->rate_factor, 6);
+    p = json_expression(p, j, more);
+    p = CLI_PUT_TEXT(p, ", \"targets\": {");
+    for (int l = 0; l < EMOLIP_NLIPS; l++) {
+        if (l)
+            p = CLI_PUT_TEXT(p, ", ");
+        p = json_key_put(p, &j->lip[l]);
+        *p++ = '[';
+        for (int t = 0; t < pi->ntargets && t < EMOLIP_MAX_TARGETS; t++) {
+            p = t ? CLI_PUT_TEXT(p, ", [") : CLI_PUT_TEXT(p, "[");
+            p = cli_put_json_number(p, pi->target_time[l][t], 6);
+            p = CLI_PUT_TEXT(p, ", ");
+            p = cli_put_json_number(p, pi->target_value[l][t], 6);
+            *p++ = ']';
         }
-        cli_buf_puts(b, "]");
+        *p++ = ']';
     }
-    cli_buf_puts(b, "}}");
+    return CLI_PUT_TEXT(p, "}}");
 }
 
 static int json_phoneme_out(cli_output *out, const emolip_phoneme_info *pi,
                             const cli_phoneme_more *more)
 {
-    cli_buf b = {0};
-    cli_buf_puts(&b, out->nphonemes ? ",\n" : "\n");
-    json_phoneme(&b, out, pi, more);
+    struct cli_jsonout *j = json_state(out);
+    size_t room = JSON_PHONEME_MAX + json_string_room(pi->symbol) +
+                  json_visemes_room(out, pi->viseme, pi->nvisemes) +
+                  (pi->kind == EMOLIP_KIND_CONSONANT ? json_visemes_room(out, pi->context, 2)
+                                                     : 0) +
+                  (more->given ? json_string_room(more->given->emotion) : 0);
+    char *p = cli_buf_room(&j->text, room);
+    p = out->nphonemes ? CLI_PUT_TEXT(p, ",\n") : CLI_PUT_TEXT(p, "\n");
+    cli_buf_done(&j->text, json_phoneme(p, out, j, pi, more));
     out->nphonemes++;
-    int rc = put_buf(out, out->tmp, &b);
-    cli_buf_free(&b);
-    return rc;
+    return put_buf(out, out->tmp, &j->text);
 }
 
 static int json_close(cli_output *out)
@@ -652,6 +766,7 @@ int cli_output_begin(cli_output *out, const char *emotion)
 
 int cli_output_close(cli_output *out, int status)
 {
+    json_free(out);
     if (!out->out)
         return cli_rigout_close(out, status);
     status = cli_rigout_close(out, status);
