@@ -406,6 +406,12 @@ int cli_has_suffix(const char *s, const char *suffix)
 
 /* ---- numbers ---- */
 
+#if defined(__GNUC__)
+#define CLI_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define CLI_ALWAYS_INLINE inline
+#endif
+
 /* "00" to "99": two digits at a time. */
 static const char digit_pairs[201] = "0001020304050607080910111213141516171819"
                                      "2021222324252627282930313233343536373839"
@@ -448,62 +454,111 @@ static char *put_unsigned(char *p, unsigned long long u)
     return end;
 }
 
-/* The point and exactly `decimals` digits of f (below 10^decimals): a
- * constant `decimals` where it is inlined unrolls the loop. */
-static inline char *put_fraction(char *p, uint32_t f, int decimals)
+static const uint32_t pow10_32[10] = {1, 10, 100, 1000, 10000, 100000, 1000000,
+                                      10000000, 100000000, 1000000000};
+
+/* The point and `decimals` digits of f (below 10^decimals), the last two
+ * first: inlined with a constant `decimals`, unrolled. */
+static CLI_ALWAYS_INLINE char *put_fraction(char *p, uint32_t f, int decimals)
 {
     *p++ = '.';
-    char *end = p + decimals, *q = end;
-    int i = decimals;
-    for (; i >= 2; i -= 2, f /= 100)
-        put_pair(q -= 2, f % 100);
-    if (i)
-        q[-1] = (char)('0' + (int)f);
-    return end;
+    switch (decimals) {
+    case 6:
+        put_pair(p + 4, f % 100);
+        f /= 100;
+        put_pair(p + 2, f % 100);
+        put_pair(p, f / 100);
+        return p + 6;
+    case 4:
+        put_pair(p + 2, f % 100);
+        put_pair(p, f / 100);
+        return p + 4;
+    case 2:
+        put_pair(p, f);
+        return p + 2;
+    default: {
+        int i = decimals;
+        for (; i >= 2; i -= 2, f /= 100)
+            put_pair(p + i - 2, f % 100);
+        if (i)
+            p[0] = (char)('0' + (int)f);
+        return p + decimals;
+    }
+    }
 }
 
-/* v / 10^decimals, the point, and the rest in `decimals` digits. */
-static inline char *put_scaled(char *p, unsigned long long v, uint32_t scale, int decimals)
+/* A scaled value whose whole part has five digits or more. */
+static char *put_scaled_long(char *p, unsigned long long v, int decimals)
 {
-    unsigned long long whole = v / scale; /* by a constant where inlined */
+    unsigned long long whole = v / pow10_32[decimals];
     p = put_unsigned(p, whole);
-    return decimals ? put_fraction(p, (uint32_t)(v - whole * scale), decimals) : p;
+    return decimals ? put_fraction(p, (uint32_t)(v - whole * pow10_32[decimals]), decimals)
+                    : p;
+}
+
+/* v (below 9e15) scaled down by 10^decimals: the whole part, the point and
+ * `decimals` digits. Inlined for each usual number of decimals, the
+ * divisions are by constants and nothing is called but at the end, so that
+ * the common numbers, whose whole part has four digits or fewer (seconds
+ * of an hour, millimetres, weights), save no register. */
+static CLI_ALWAYS_INLINE char *put_scaled(char *p, unsigned long long v, int decimals)
+{
+    unsigned long long whole = v / pow10_32[decimals];
+    if (whole >= 10000)
+        return put_scaled_long(p, v, decimals);
+    uint32_t w = (uint32_t)whole, f = (uint32_t)(v - whole * pow10_32[decimals]);
+    if (w < 10) {
+        *p++ = (char)('0' + (int)w);
+    } else if (w < 100) {
+        p = put_pair(p, w);
+    } else if (w < 1000) {
+        *p++ = (char)('0' + (int)(w / 100));
+        p = put_pair(p, w % 100);
+    } else {
+        p = put_pair(p, w / 100);
+        p = put_pair(p, w % 100);
+    }
+    return decimals ? put_fraction(p, f, decimals) : p;
+}
+
+/* What the fast path of cli_put_fixed leaves: scaled values of 9e15 or
+ * more, and those that are not finite. */
+static char *put_fixed_far(char *p, double x, double scaled, int decimals)
+{
+    if (isfinite(x) && scaled < 9e18) {
+        /* beyond where the fast rounding is exact: as printf */
+        int n = snprintf(p, CLI_NUMBER_MAX, "%.*f", decimals, x);
+        return p + (n > 0 && n < CLI_NUMBER_MAX ? n : 0);
+    }
+    const char *text = isfinite(x) ? (x < 0 ? "-1e999" : "1e999") : "nan";
+    size_t n = strlen(text);
+    memcpy(p, text, n);
+    return p + n;
 }
 
 char *cli_put_fixed(char *p, double x, int decimals)
 {
     static const double scale[10] = {1e0, 1e1, 1e2, 1e3, 1e4,
                                      1e5, 1e6, 1e7, 1e8, 1e9};
-    if (decimals < 0)
-        decimals = 0;
-    if (decimals > 9)
-        decimals = 9;
+    if ((unsigned)decimals > 9)
+        decimals = decimals < 0 ? 0 : 9;
     double a = fabs(x) * scale[decimals];
-    if (!(a < 9e15)) { /* also NaN */
-        if (isfinite(x) && a < 9e18) {
-            /* beyond where the fast rounding below is exact: as printf */
-            int n = snprintf(p, CLI_NUMBER_MAX, "%.*f", decimals, x);
-            return p + (n > 0 && n < CLI_NUMBER_MAX ? n : 0);
-        }
-        const char *text = isfinite(x) ? (x < 0 ? "-1e999" : "1e999") : "nan";
-        size_t n = strlen(text);
-        memcpy(p, text, n);
-        return p + n;
-    }
+    if (!(a < 9e15)) /* also NaN */
+        return put_fixed_far(p, x, a, decimals);
     /* |x| * 10^decimals rounded half away from zero, as round() does: the
      * truncation and the fraction it leaves are exact below 2^53 */
-    unsigned long long v = (unsigned long long)a;
-    if (a - (double)v >= 0.5)
-        v++;
-    if (x < 0 && v != 0) /* never "-0" */
-        *p++ = '-';
-    /* the writers' usual decimals with their divisions by constants */
+    long long scaled = (long long)a;
+    if (a - (double)scaled >= 0.5)
+        scaled++;
+    unsigned long long v = (unsigned long long)scaled;
+    *p = '-'; /* never "-0" */
+    p += x < 0 && v != 0;
+    /* the writers' usual decimals, each its own copy */
     switch (decimals) {
-    case 6: return put_scaled(p, v, 1000000, 6);
-    case 4: return put_scaled(p, v, 10000, 4);
-    case 2: return put_scaled(p, v, 100, 2);
-    case 0: return put_unsigned(p, v);
-    default: return put_scaled(p, v, (uint32_t)scale[decimals], decimals);
+    case 6: return put_scaled(p, v, 6);
+    case 4: return put_scaled(p, v, 4);
+    case 2: return put_scaled(p, v, 2);
+    default: return put_scaled(p, v, decimals);
     }
 }
 
