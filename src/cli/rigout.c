@@ -37,6 +37,8 @@ struct cli_rigout {
     int64_t ncues;
     double end;          /* end of the last cue */
     cli_buf cue_json;    /* rhubarb-json: the cues, until the end */
+    cli_buf text;        /* every batch of frames or cues is written here */
+    size_t row_max;      /* the longest text a frame can make */
 };
 
 int cli_out_is_rig(int format)
@@ -99,13 +101,31 @@ static const char *const live_rotations[9] = {
     "HeadYaw",     "HeadPitch",    "HeadRoll",      "LeftEyeYaw", "LeftEyePitch",
     "LeftEyeRoll", "RightEyeYaw", "RightEyePitch", "RightEyeRoll"};
 
+/* A part of a timecode as "%02lld" writes it: two digits at least. */
+static char *put_2digits(char *p, long long v)
+{
+    if (v >= 0 && v < 100) {
+        *p++ = (char)('0' + (int)(v / 10));
+        *p++ = (char)('0' + (int)(v % 10));
+        return p;
+    }
+    return cli_put_int(p, v);
+}
+
 /* The Live Link timecode of frame i at fps: HH:MM:SS:FF.fff, FF the frame
- * within its second and .fff the sub-frame (0: frames fall on frames). */
-static void timecode(char *buf, size_t cap, int64_t i, int fps)
+ * within its second and .fff the sub-frame (0: frames fall on frames). At
+ * most 4 CLI_INT_MAX + 8 bytes. */
+static char *put_timecode(char *p, int64_t i, int fps)
 {
     int64_t s = i / fps, ff = i % fps;
-    snprintf(buf, cap, "%02lld:%02lld:%02lld:%02lld.000", (long long)(s / 3600),
-             (long long)(s / 60 % 60), (long long)(s % 60), (long long)ff);
+    p = put_2digits(p, (long long)(s / 3600));
+    *p++ = ':';
+    p = put_2digits(p, (long long)(s / 60 % 60));
+    *p++ = ':';
+    p = put_2digits(p, (long long)(s % 60));
+    *p++ = ':';
+    p = put_2digits(p, (long long)ff);
+    return CLI_PUT_TEXT(p, ".000");
 }
 
 /* ---- open, begin ---- */
@@ -138,6 +158,9 @@ int cli_rigout_open(cli_output *out)
                          format_name(out->format), emolip_rig_name(r->rig));
     r->ncontrols = emolip_rig_control_count(r->rig);
     r->fps = o->fps;
+    /* a number and a separator for the time and each control (and Live
+     * Link's 52 columns), the index, the phoneme, the timecode, the rest */
+    r->row_max = (size_t)(r->ncontrols + 52 + 1) * (CLI_NUMBER_MAX + 2) + 6 * CLI_INT_MAX + 128;
     if (out->format == CLI_OUT_LIVELINK) {
         int found = 0;
         for (int k = 0; k < 52; k++) {
@@ -232,9 +255,15 @@ int cli_rigout_begin(cli_output *out)
 /* ---- cues ---- */
 
 /* Rhubarb's times: centiseconds, truncated as Rhubarb truncates them. */
+static char *put_centi(char *p, double t)
+{
+    return cli_put_fixed(p, floor(t * 100.0 + 1e-6) / 100.0, 2);
+}
+
 static const char *centi(char *buf, double t)
 {
-    return cli_fixed(buf, floor(t * 100.0 + 1e-6) / 100.0, 2);
+    *put_centi(buf, t) = '\0';
+    return buf;
 }
 
 /* Writes the held Rhubarb cue, ending at end. */
@@ -242,15 +271,24 @@ static void rhubarb_cue(cli_output *out, cli_buf *b, double end)
 {
     struct cli_rigout *r = out->rig;
     const char *name = emolip_rig_control_name(r->rig, r->held.shape);
-    char s[CLI_NUMBER_MAX], e[CLI_NUMBER_MAX];
+    size_t n = strlen(name);
     if (out->format == CLI_OUT_RHUBARB_TSV) {
-        cli_buf_printf(b, "%s\t%s\n", centi(s, r->held.start), name);
+        char *p = cli_buf_room(b, CLI_NUMBER_MAX + n + 2);
+        p = put_centi(p, r->held.start);
+        *p++ = '\t';
+        p = cli_put_bytes(p, name, n);
+        *p++ = '\n';
+        cli_buf_done(b, p);
         return;
     }
-    cli_buf_printf(&r->cue_json, "%s    { \"start\": %s, \"end\": %s, \"value\": ",
-                   r->ncues ? ",\n" : "", centi(s, r->held.start), centi(e, end));
-    cli_json_string(&r->cue_json, name);
-    cli_buf_puts(&r->cue_json, " }");
+    char *p = cli_buf_room(&r->cue_json, 64 + 2 * CLI_NUMBER_MAX + 6 * n);
+    p = r->ncues ? CLI_PUT_TEXT(p, ",\n    { \"start\": ") : CLI_PUT_TEXT(p, "    { \"start\": ");
+    p = put_centi(p, r->held.start);
+    p = CLI_PUT_TEXT(p, ", \"end\": ");
+    p = put_centi(p, end);
+    p = CLI_PUT_TEXT(p, ", \"value\": ");
+    p = cli_put_json_string(p, name, n);
+    cli_buf_done(&r->cue_json, CLI_PUT_TEXT(p, " }"));
     r->ncues++;
 }
 
@@ -260,15 +298,22 @@ static void rhubarb_cue(cli_output *out, cli_buf *b, double end)
 static void take_cue(cli_output *out, cli_buf *b, const emolip_cue *cue)
 {
     struct cli_rigout *r = out->rig;
-    char t[CLI_NUMBER_MAX], d[CLI_NUMBER_MAX];
     r->end = cue->end;
     if (out->format == CLI_OUT_EVENTS) {
-        cli_buf_printf(b, "%s{\"time\": %s, \"audioOffset\": %lld, \"id\": %d, "
-                       "\"name\": ", r->ncues ? ",\n" : "\n",
-                       cli_fixed(t, cue->start, 4),
-                       (long long)llround(cue->start * CLI_TICKS_PER_SECOND), cue->id);
-        cli_json_string(b, emolip_rig_control_name(r->rig, cue->shape));
-        cli_buf_printf(b, ", \"duration\": %s}", cli_fixed(d, cue->end - cue->start, 4));
+        const char *name = emolip_rig_control_name(r->rig, cue->shape);
+        size_t n = strlen(name);
+        char *p = cli_buf_room(b, 96 + 2 * CLI_NUMBER_MAX + 2 * CLI_INT_MAX + 6 * n);
+        p = r->ncues ? CLI_PUT_TEXT(p, ",\n{\"time\": ") : CLI_PUT_TEXT(p, "\n{\"time\": ");
+        p = cli_put_fixed(p, cue->start, 4);
+        p = CLI_PUT_TEXT(p, ", \"audioOffset\": ");
+        p = cli_put_int(p, llround(cue->start * CLI_TICKS_PER_SECOND));
+        p = CLI_PUT_TEXT(p, ", \"id\": ");
+        p = cli_put_int(p, cue->id);
+        p = CLI_PUT_TEXT(p, ", \"name\": ");
+        p = cli_put_json_string(p, name, n);
+        p = CLI_PUT_TEXT(p, ", \"duration\": ");
+        p = cli_put_fixed(p, cue->end - cue->start, 4);
+        cli_buf_done(b, CLI_PUT_TEXT(p, "}"));
         r->ncues++;
         return;
     }
@@ -286,15 +331,15 @@ static void take_cue(cli_output *out, cli_buf *b, const emolip_cue *cue)
 static int drain_cues(cli_output *out)
 {
     struct cli_rigout *r = out->rig;
-    cli_buf b = {0};
     emolip_cue cue;
     int st;
     while ((st = emolip_cues_pull(r->cues, &cue)) == EMOLIP_OK)
-        take_cue(out, &b, &cue);
-    int rc = st < 0 ? cli_error(CLI_EXIT_FAIL, "cues: %s", emolip_status_str(st))
-                    : put_buf(out, &b);
-    cli_buf_free(&b);
-    return rc;
+        take_cue(out, &r->text, &cue);
+    if (st < 0) {
+        r->text.len = 0;
+        return cli_error(CLI_EXIT_FAIL, "cues: %s", emolip_status_str(st));
+    }
+    return put_buf(out, &r->text);
 }
 
 /* ---- frames ---- */
@@ -317,46 +362,44 @@ int cli_rigout_frames(cli_output *out, const emolip_frame *f, size_t n)
     int st = emolip_rig_apply_n(r->rig, f, n, r->w, r->wcap);
     if (st != EMOLIP_OK)
         return cli_error(CLI_EXIT_FAIL, "rig: %s", emolip_status_str(st));
-    cli_buf b = {0};
+    cli_buf *b = &r->text;
     for (size_t i = 0; i < n; i++) {
         const double *w = r->w + i * (size_t)r->ncontrols;
-        /* once a frame: appended piece by piece, without printf */
+        char *p = cli_buf_room(b, r->row_max);
         if (out->format == CLI_OUT_WEIGHTS_CSV) {
-            cli_buf_fixed(&b, f[i].time, 4);
+            p = cli_put_fixed(p, f[i].time, 4);
             for (int c = 0; c < r->ncontrols; c++) {
-                cli_buf_text(&b, ",");
-                cli_buf_fixed(&b, w[c], 4);
+                *p++ = ',';
+                p = cli_put_fixed(p, w[c], 4);
             }
-            cli_buf_text(&b, "\n");
+            *p++ = '\n';
         } else if (out->format == CLI_OUT_WEIGHTS_JSON) {
-            cli_buf_text(&b, f[i].index ? ",\n{\"index\": " : "\n{\"index\": ");
-            cli_buf_int(&b, f[i].index);
-            cli_buf_text(&b, ", \"time\": ");
-            cli_buf_fixed(&b, f[i].time, 6);
-            cli_buf_text(&b, ", \"phoneme\": ");
-            cli_buf_int(&b, f[i].phoneme);
-            cli_buf_text(&b, ", \"weights\": [");
+            p = f[i].index ? CLI_PUT_TEXT(p, ",\n{\"index\": ")
+                           : CLI_PUT_TEXT(p, "\n{\"index\": ");
+            p = cli_put_int(p, f[i].index);
+            p = CLI_PUT_TEXT(p, ", \"time\": ");
+            p = cli_put_fixed(p, f[i].time, 6);
+            p = CLI_PUT_TEXT(p, ", \"phoneme\": ");
+            p = cli_put_int(p, f[i].phoneme);
+            p = CLI_PUT_TEXT(p, ", \"weights\": [");
             for (int c = 0; c < r->ncontrols; c++) {
                 if (c)
-                    cli_buf_text(&b, ", ");
-                cli_buf_fixed(&b, w[c], 4);
+                    p = CLI_PUT_TEXT(p, ", ");
+                p = cli_put_fixed(p, w[c], 4);
             }
-            cli_buf_text(&b, "]}");
+            p = CLI_PUT_TEXT(p, "]}");
         } else { /* Live Link Face */
-            char tc[64];
-            timecode(tc, sizeof tc, f[i].index, r->fps);
-            cli_buf_text(&b, tc);
-            cli_buf_text(&b, ",61");
+            p = put_timecode(p, f[i].index, r->fps);
+            p = CLI_PUT_TEXT(p, ",61");
             for (int k = 0; k < 52; k++) {
-                cli_buf_text(&b, ",");
-                cli_buf_fixed(&b, r->live[k] >= 0 ? w[r->live[k]] : 0.0, 6);
+                *p++ = ',';
+                p = cli_put_fixed(p, r->live[k] >= 0 ? w[r->live[k]] : 0.0, 6);
             }
-            cli_buf_text(&b, ",0,0,0,0,0,0,0,0,0\n");
+            p = CLI_PUT_TEXT(p, ",0,0,0,0,0,0,0,0,0\n");
         }
+        cli_buf_done(b, p);
     }
-    int rc = put_buf(out, &b);
-    cli_buf_free(&b);
-    return rc;
+    return put_buf(out, b);
 }
 
 /* ---- close ---- */
@@ -418,6 +461,7 @@ int cli_rigout_close(cli_output *out, int status)
     emolip_rig_free(r->rig);
     free(r->w);
     cli_buf_free(&r->cue_json);
+    cli_buf_free(&r->text);
     free(r);
     out->rig = NULL;
     return status;
