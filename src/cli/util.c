@@ -542,6 +542,10 @@ char *cli_put_fixed(char *p, double x, int decimals)
                                      1e5, 1e6, 1e7, 1e8, 1e9};
     if ((unsigned)decimals > 9)
         decimals = decimals < 0 ? 0 : 9;
+    if (x == 0.0) { /* most weights of a rig: 0, or -0, as 0.0000 */
+        memcpy(p, "0.000000000", 11);
+        return p + (decimals ? decimals + 2 : 1);
+    }
     double a = fabs(x) * scale[decimals];
     if (!(a < 9e15)) /* also NaN */
         return put_fixed_far(p, x, a, decimals);
