@@ -62,6 +62,17 @@ void emo_blend_column(const emo_blend *b, int p, double w[EMO_NE])
 
 void emo_blend_matrix(const emo_blend *b, double m[EMO_NE][EMO_NL])
 {
+    /* every entry the sum emo_blend_column makes, in its order; with one
+     * set of settings (every phoneme outside a transition) that is
+     * 0 + w x, the whole matrix in one pass */
+    if (b->n == 1) {
+        const double w = b->w[0];
+        const double(*x)[EMO_NL] = b->ch[0]->x.m;
+        for (int e = 0; e < EMO_NE; e++)
+            for (int p = 0; p < EMO_NL; p++)
+                m[e][p] = 0.0 + w * x[e][p];
+        return;
+    }
     for (int p = 0; p < EMO_NL; p++) {
         double w[EMO_NE];
         emo_blend_column(b, p, w);

@@ -639,6 +639,29 @@ static void test_weight(void)
     CHECK(b.n == 1 && b.w[0] == 1.0 && emo_blend_tension(&b) == 3.0);
     emo_blend_at(&list, 2, 0.65, &b); /* a phoneme pushed under change 2 */
     CHECK(b.n == 3 && b.ch[0] == &ch[2]);
+
+    /* the whole matrix is its columns bit for bit, -0 entries (which the
+     * sums make +0) and all, for one set of settings (its own path) and for
+     * a blend of several */
+    for (int i = 0; i < 4; i++)
+        for (int e = 0; e < EMO_NE; e++)
+            for (int p = 0; p < EMO_NL; p++)
+                ch[i].x.m[e][p] = (e + p + i) % 3 == 0 ? -0.0 : (e - 3.5) * (p + 1) / (i + 7.0);
+    for (int k = 0; k < 2; k++) {
+        emo_blend_at(&list, 3, k ? 0.65 : 1.35, &b);
+        CHECK(b.n == (k ? 4 : 1));
+        double m[EMO_NE][EMO_NL], col[EMO_NE];
+        emo_blend_matrix(&b, m);
+        int same = 1;
+        for (int p = 0; p < EMO_NL; p++) {
+            emo_blend_column(&b, p, col);
+            for (int e = 0; e < EMO_NE; e++)
+                same &= memcmp(&m[e][p], &col[e], sizeof col[e]) == 0;
+        }
+        CHECK(same);
+        if (!k) /* change 3 alone: its -0 made +0 */
+            CHECK(!signbit(m[0][0]) && m[0][0] == 0.0);
+    }
 }
 
 int main(void)
