@@ -334,24 +334,33 @@ typedef struct json_key {
     size_t len;
 } json_key;
 
-/* The JSON format's state: the keys, and the buffer every frame batch and
- * phoneme is written into. */
+/* The JSON format's state: the keys, the FAPs the frames drive, and the
+ * buffer every frame batch and phoneme is written into. */
 struct cli_jsonout {
     cli_buf text;
-    json_key lip[EMOLIP_NLIPS];
-    json_key fap[EMOLIP_NFAPS];
+    json_key lip[EMOLIP_NLIPS]; /* after the first, with the ", " before */
+    json_key fap[EMOLIP_NFAPS], next_fap[EMOLIP_NFAPS]; /* the same */
     json_key emotion[EMOLIP_NEMOTIONS];
+    /* the mask of the last frame (every frame of a run has the same), the
+     * FAPs it drives and the key each is written with */
+    uint8_t mask[EMOLIP_NFAPS];
+    int have_mask, ndriven;
+    uint8_t driven[EMOLIP_NFAPS];
+    const json_key *driven_key[EMOLIP_NFAPS];
 };
 
-static void json_key_make(json_key *k, const char *name)
+/* "\"NAME\": ", after ", " for any but the first of a list. */
+static void json_key_make(json_key *k, const char *name, int first)
 {
-    size_t n = strlen(name);
-    if (n > JSON_KEY - 4) /* the library's names are a few letters */
-        n = JSON_KEY - 4;
-    k->text[0] = '"';
-    memcpy(k->text + 1, name, n);
-    memcpy(k->text + 1 + n, "\": ", 3);
-    k->len = n + 4;
+    size_t n = strlen(name), at = first ? 0 : 2;
+    if (n > JSON_KEY - 6) /* the library's names are a few letters */
+        n = JSON_KEY - 6;
+    memcpy(k->text, ", \"", 3);
+    memcpy(k->text + 3, name, n);
+    memcpy(k->text + 3 + n, "\": ", 3);
+    if (first)
+        memmove(k->text, k->text + 2, n + 4);
+    k->len = n + 4 + at;
 }
 
 static inline char *json_key_put(char *p, const json_key *k)
@@ -368,13 +377,14 @@ static struct cli_jsonout *json_state(cli_output *out)
     memset(j, 0, sizeof *j);
     char num[CLI_INT_MAX + 1];
     for (int p = 0; p < EMOLIP_NLIPS; p++)
-        json_key_make(&j->lip[p], emolip_lip_name(p));
+        json_key_make(&j->lip[p], emolip_lip_name(p), p == 0);
     for (int i = 0; i < EMOLIP_NFAPS; i++) {
         *cli_put_int(num, i + 1) = '\0';
-        json_key_make(&j->fap[i], num);
+        json_key_make(&j->fap[i], num, 1);
+        json_key_make(&j->next_fap[i], num, 0);
     }
     for (int e = 0; e < EMOLIP_NEMOTIONS; e++)
-        json_key_make(&j->emotion[e], emolip_emotion_id_name(e));
+        json_key_make(&j->emotion[e], emolip_emotion_id_name(e), 1);
     return out->json = j;
 }
 
@@ -396,8 +406,18 @@ static void json_free(cli_output *out)
     (96 + 2 * CLI_INT_MAX + JSON_NUMBER + EMOLIP_NLIPS * (JSON_KEYED + JSON_NUMBER) + \
      EMOLIP_NFAPS * (JSON_KEYED + CLI_INT_MAX))
 
-static char *json_frame(char *p, const struct cli_jsonout *j, const emolip_frame *f)
+static char *json_frame(char *p, struct cli_jsonout *j, const emolip_frame *f)
 {
+    if (!j->have_mask || memcmp(j->mask, f->mask, EMOLIP_NFAPS) != 0) {
+        memcpy(j->mask, f->mask, EMOLIP_NFAPS);
+        j->have_mask = 1;
+        j->ndriven = 0;
+        for (int i = 0; i < EMOLIP_NFAPS; i++)
+            if (f->mask[i]) {
+                j->driven_key[j->ndriven] = j->ndriven ? &j->next_fap[i] : &j->fap[i];
+                j->driven[j->ndriven++] = (uint8_t)i;
+            }
+    }
     p = CLI_PUT_TEXT(p, "{\"index\": ");
     p = cli_put_int(p, f->index);
     p = CLI_PUT_TEXT(p, ", \"time\": ");
@@ -406,21 +426,14 @@ static char *json_frame(char *p, const struct cli_jsonout *j, const emolip_frame
     p = cli_put_int(p, f->phoneme);
     p = CLI_PUT_TEXT(p, ", \"lip\": {");
     for (int l = 0; l < EMOLIP_NLIPS; l++) {
-        if (l)
-            p = CLI_PUT_TEXT(p, ", ");
         p = json_key_put(p, &j->lip[l]);
         p = cli_put_json_number(p, f->lip[l], 6);
     }
     p = CLI_PUT_TEXT(p, "}, \"fap\": {");
-    int first = 1;
-    for (int i = 0; i < EMOLIP_NFAPS; i++)
-        if (f->mask[i]) {
-            if (!first)
-                p = CLI_PUT_TEXT(p, ", ");
-            p = json_key_put(p, &j->fap[i]);
-            p = cli_put_int(p, f->fap[i]);
-            first = 0;
-        }
+    for (int k = 0; k < j->ndriven; k++) {
+        p = json_key_put(p, j->driven_key[k]);
+        p = cli_put_int(p, f->fap[j->driven[k]]);
+    }
     return CLI_PUT_TEXT(p, "}}");
 }
 
@@ -549,8 +562,6 @@ static char *json_phoneme(char *p, const cli_output *out, const struct cli_jsono
         p = json_visemes(p, out, pi->context, 2);
         p = CLI_PUT_TEXT(p, ", \"k\": {");
         for (int l = 0; l < EMOLIP_NLIPS; l++) {
-            if (l)
-                p = CLI_PUT_TEXT(p, ", ");
             p = json_key_put(p, &j->lip[l]);
             p = cli_put_json_number(p, pi->k[l], 6);
         }
@@ -561,8 +572,6 @@ static char *json_phoneme(char *p, const cli_output *out, const struct cli_jsono
     p = json_expression(p, j, more);
     p = CLI_PUT_TEXT(p, ", \"targets\": {");
     for (int l = 0; l < EMOLIP_NLIPS; l++) {
-        if (l)
-            p = CLI_PUT_TEXT(p, ", ");
         p = json_key_put(p, &j->lip[l]);
         *p++ = '[';
         for (int t = 0; t < pi->ntargets && t < EMOLIP_MAX_TARGETS; t++) {

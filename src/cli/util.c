@@ -574,12 +574,15 @@ const char *cli_fixed(char *buf, double x, int decimals)
 
 char *cli_put_int(char *p, long long v)
 {
-    unsigned long long u = (unsigned long long)v;
-    if (v < 0) {
-        *p++ = '-';
-        u = 0ULL - u;
+    unsigned long long u = v < 0 ? 0ULL - (unsigned long long)v : (unsigned long long)v;
+    *p = '-';
+    p += v < 0;
+    /* indices and FAP values: most have one or two digits */
+    if (u < 10) {
+        *p = (char)('0' + (int)u);
+        return p + 1;
     }
-    return put_unsigned(p, u);
+    return u < 100 ? put_pair(p, (unsigned)u) : put_unsigned(p, u);
 }
 
 int cli_parse_number(const char *s, double *out)
