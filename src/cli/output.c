@@ -602,11 +602,32 @@ static int json_phoneme_out(cli_output *out, const emolip_phoneme_info *pi,
     return put_buf(out, out->tmp, &j->text);
 }
 
+/* The phonemes back from the temporary file after the frames, in pieces
+ * as large as the stdio buffers, into the JSON buffer: stdio then reads
+ * into it and writes from it directly, where copy_file's 64 KiB pieces go
+ * through both its buffers (two copies of some 40 MB an hour). */
+static int json_copy_phonemes(cli_output *out)
+{
+    if (fflush(out->tmp) != 0 || fseek(out->tmp, 0, SEEK_SET) != 0)
+        return cli_error(CLI_EXIT_FAIL, "temporary file: %s", strerror(errno));
+    cli_buf *b = &json_state(out)->text;
+    char *piece = cli_buf_room(b, CLI_IO_BUFFER);
+    int rc = CLI_EXIT_OK;
+    size_t n;
+    while (rc == CLI_EXIT_OK && (n = fread(piece, 1, CLI_IO_BUFFER, out->tmp)) > 0)
+        rc = put(out, out->out, piece, n);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    if (ferror(out->tmp))
+        return cli_error(CLI_EXIT_FAIL, "temporary file: read error");
+    return CLI_EXIT_OK;
+}
+
 static int json_close(cli_output *out)
 {
     int rc = put(out, out->out, "\n],\n\"phonemes\": [", 17);
     if (rc == CLI_EXIT_OK)
-        rc = copy_file(out, out->tmp);
+        rc = json_copy_phonemes(out);
     if (rc == CLI_EXIT_OK)
         rc = put(out, out->out, "\n]\n}\n", 5);
     return rc;
