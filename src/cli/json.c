@@ -51,11 +51,8 @@ void cli_json_string(cli_buf *b, const char *s)
     cli_buf_done(b, cli_put_json_string(p, s, n));
 }
 
-char *cli_put_json_number(char *p, double x, int decimals)
-{
-    return isfinite(x) ? cli_put_fixed(p, x, decimals) : CLI_PUT_TEXT(p, "null");
-}
-
+/* cli_put_json_number is cli_put_fixed's code (util.c) with null for a
+ * value that is not finite, in one function for the per-frame loops. */
 void cli_json_number(cli_buf *b, double x, int decimals)
 {
     char *p = cli_buf_room(b, CLI_NUMBER_MAX);

@@ -536,7 +536,9 @@ static char *put_fixed_far(char *p, double x, double scaled, int decimals)
     return p + n;
 }
 
-char *cli_put_fixed(char *p, double x, int decimals)
+/* cli_put_fixed and cli_put_json_number: one body, each its own copy, so
+ * that JSON's null costs no call in between. */
+static CLI_ALWAYS_INLINE char *put_fixed(char *p, double x, int decimals, int json)
 {
     static const double scale[10] = {1e0, 1e1, 1e2, 1e3, 1e4,
                                      1e5, 1e6, 1e7, 1e8, 1e9};
@@ -548,7 +550,8 @@ char *cli_put_fixed(char *p, double x, int decimals)
     }
     double a = fabs(x) * scale[decimals];
     if (!(a < 9e15)) /* also NaN */
-        return put_fixed_far(p, x, a, decimals);
+        return json && !isfinite(x) ? CLI_PUT_TEXT(p, "null")
+                                    : put_fixed_far(p, x, a, decimals);
     /* |x| * 10^decimals rounded half away from zero, as round() does: the
      * truncation and the fraction it leaves are exact below 2^53 */
     long long scaled = (long long)a;
@@ -564,6 +567,13 @@ char *cli_put_fixed(char *p, double x, int decimals)
     case 2: return put_scaled(p, v, 2);
     default: return put_scaled(p, v, decimals);
     }
+}
+
+char *cli_put_fixed(char *p, double x, int decimals) { return put_fixed(p, x, decimals, 0); }
+
+char *cli_put_json_number(char *p, double x, int decimals)
+{
+    return put_fixed(p, x, decimals, 1);
 }
 
 const char *cli_fixed(char *buf, double x, int decimals)

@@ -12,6 +12,7 @@
  *     printf's "-0.00" for a negative value that rounds to zero, and a value
  *     within one unit of the scaled double's last bit of a tie (printf
  *     rounds the exact binary value, ties to even).
+ * cli_put_json_number is the same but for null where x is not finite.
  * cli_put_int against "%lld"; the JSON string escapes against a plain
  * escaper, for every byte; the buffer helpers against the text they should
  * hold.
@@ -103,6 +104,11 @@ static void check_fixed(double x, int d)
     CHECK_MSG(b.len == 2 + strlen(want) && strcmp(b.data + 2, want) == 0,
               "cli_buf_fixed(%.17g, %d) = %s", x, d, b.data);
     cli_buf_free(&b);
+    /* JSON's: the same digits, null where there are none */
+    char json[CLI_NUMBER_MAX];
+    *cli_put_json_number(json, x, d) = '\0';
+    CHECK_MSG(strcmp(json, isfinite(x) ? want : "null") == 0, "cli_put_json_number(%.17g, %d) = %s",
+              x, d, json);
     checked++;
     int dd = d < 0 ? 0 : d > 9 ? 9 : d;
     if (!isfinite(x) || fabs(x) * pow10_[dd] >= 9e18)
