@@ -537,6 +537,31 @@ static char *json_expression(char *p, const struct cli_jsonout *j,
     return CLI_PUT_TEXT(p, "}");
 }
 
+/* A number written where the one before it in a column may be the same
+ * (the lips of a viseme often share their target times): the value and
+ * where its text is. */
+typedef struct json_repeat {
+    double x;
+    const char *text;
+    size_t len;
+} json_repeat;
+
+/* x with 6 decimals into p, or the text of the last one again when x is
+ * the same (then its text is: equal values have one text, 0 and -0 too,
+ * and a NaN is never equal); `again` 0 for the first of a column. */
+static inline char *json_number_again(char *p, json_repeat *r, double x, int again)
+{
+    if (again && x == r->x && r->len <= 16) {
+        memmove(p, r->text, 16); /* in one move, within the room */
+    } else {
+        char *end = cli_put_json_number(p, x, 6);
+        r->x = x;
+        r->len = (size_t)(end - p);
+    }
+    r->text = p;
+    return p + r->len;
+}
+
 static char *json_phoneme(char *p, const cli_output *out, const struct cli_jsonout *j,
                           const emolip_phoneme_info *pi, const cli_phoneme_more *more)
 {
@@ -571,14 +596,15 @@ static char *json_phoneme(char *p, const cli_output *out, const struct cli_jsono
     p = cli_put_json_number(p, pi->rate_factor, 6);
     p = json_expression(p, j, more);
     p = CLI_PUT_TEXT(p, ", \"targets\": {");
+    json_repeat time[EMOLIP_MAX_TARGETS], value[EMOLIP_MAX_TARGETS];
     for (int l = 0; l < EMOLIP_NLIPS; l++) {
         p = json_key_put(p, &j->lip[l]);
         *p++ = '[';
         for (int t = 0; t < pi->ntargets && t < EMOLIP_MAX_TARGETS; t++) {
             p = t ? CLI_PUT_TEXT(p, ", [") : CLI_PUT_TEXT(p, "[");
-            p = cli_put_json_number(p, pi->target_time[l][t], 6);
+            p = json_number_again(p, &time[t], pi->target_time[l][t], l);
             p = CLI_PUT_TEXT(p, ", ");
-            p = cli_put_json_number(p, pi->target_value[l][t], 6);
+            p = json_number_again(p, &value[t], pi->target_value[l][t], l);
             *p++ = ']';
         }
         *p++ = ']';
