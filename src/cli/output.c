@@ -334,10 +334,12 @@ typedef struct json_key {
     size_t len;
 } json_key;
 
-/* The JSON format's state: the keys, the FAPs the frames drive, and the
- * buffer every frame batch and phoneme is written into. */
+/* The JSON format's state: the keys, the FAPs the frames drive, the buffer
+ * every frame batch is written into, and the one the phonemes gather in on
+ * their way to the temporary file (JSON_PHONEMES_PUT bytes at a time). */
+#define JSON_PHONEMES_PUT ((size_t)64 << 10)
 struct cli_jsonout {
-    cli_buf text;
+    cli_buf text, phonemes;
     json_key lip[EMOLIP_NLIPS]; /* after the first, with the ", " before */
     json_key fap[EMOLIP_NFAPS], next_fap[EMOLIP_NFAPS]; /* the same */
     json_key emotion[EMOLIP_NEMOTIONS];
@@ -390,8 +392,10 @@ static struct cli_jsonout *json_state(cli_output *out)
 
 static void json_free(cli_output *out)
 {
-    if (out->json)
+    if (out->json) {
         cli_buf_free(&out->json->text);
+        cli_buf_free(&out->json->phonemes);
+    }
     free(out->json);
     out->json = NULL;
 }
@@ -621,11 +625,12 @@ static int json_phoneme_out(cli_output *out, const emolip_phoneme_info *pi,
                   (pi->kind == EMOLIP_KIND_CONSONANT ? json_visemes_room(out, pi->context, 2)
                                                      : 0) +
                   (more->given ? json_string_room(more->given->emotion) : 0);
-    char *p = cli_buf_room(&j->text, room);
+    char *p = cli_buf_room(&j->phonemes, room);
     p = out->nphonemes ? CLI_PUT_TEXT(p, ",\n") : CLI_PUT_TEXT(p, "\n");
-    cli_buf_done(&j->text, json_phoneme(p, out, j, pi, more));
+    cli_buf_done(&j->phonemes, json_phoneme(p, out, j, pi, more));
     out->nphonemes++;
-    return put_buf(out, out->tmp, &j->text);
+    return j->phonemes.len < JSON_PHONEMES_PUT ? CLI_EXIT_OK
+                                               : put_buf(out, out->tmp, &j->phonemes);
 }
 
 /* The phonemes back from the temporary file after the frames, in pieces
@@ -634,11 +639,14 @@ static int json_phoneme_out(cli_output *out, const emolip_phoneme_info *pi,
  * through both its buffers (two copies of some 40 MB an hour). */
 static int json_copy_phonemes(cli_output *out)
 {
+    struct cli_jsonout *j = json_state(out);
+    int rc = put_buf(out, out->tmp, &j->phonemes);
+    if (rc != CLI_EXIT_OK)
+        return rc;
     if (fflush(out->tmp) != 0 || fseek(out->tmp, 0, SEEK_SET) != 0)
         return cli_error(CLI_EXIT_FAIL, "temporary file: %s", strerror(errno));
-    cli_buf *b = &json_state(out)->text;
+    cli_buf *b = &j->text;
     char *piece = cli_buf_room(b, CLI_IO_BUFFER);
-    int rc = CLI_EXIT_OK;
     size_t n;
     while (rc == CLI_EXIT_OK && (n = fread(piece, 1, CLI_IO_BUFFER, out->tmp)) > 0)
         rc = put(out, out->out, piece, n);
@@ -822,9 +830,10 @@ int cli_output_begin(cli_output *out, const char *emotion)
 
 int cli_output_close(cli_output *out, int status)
 {
-    json_free(out);
-    if (!out->out)
+    if (!out->out) {
+        json_free(out);
         return cli_rigout_close(out, status);
+    }
     status = cli_rigout_close(out, status);
     if (status == CLI_EXIT_OK) {
         if (out->format == CLI_OUT_FAP)
@@ -847,5 +856,6 @@ int cli_output_close(cli_output *out, int status)
     free(out->iobuf[0]);
     free(out->iobuf[1]);
     out->iobuf[0] = out->iobuf[1] = NULL;
+    json_free(out);
     return status;
 }
