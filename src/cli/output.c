@@ -343,7 +343,7 @@ struct cli_jsonout {
     json_key lip[EMOLIP_NLIPS]; /* after the first, with the ", " before */
     json_key fap[EMOLIP_NFAPS], next_fap[EMOLIP_NFAPS]; /* the same */
     json_key emotion[EMOLIP_NEMOTIONS];
-    /* the mask of the last frame (every frame of a run has the same), the
+    /* the mask of the last frame (the frames of a run share theirs), the
      * FAPs it drives and the key each is written with */
     uint8_t mask[EMOLIP_NFAPS];
     int have_mask, ndriven;
@@ -355,8 +355,10 @@ struct cli_jsonout {
 static void json_key_make(json_key *k, const char *name, int first)
 {
     size_t n = strlen(name), at = first ? 0 : 2;
-    if (n > JSON_KEY - 6) /* the library's names are a few letters */
-        n = JSON_KEY - 6;
+    if (n > JSON_KEY - 6) { /* the library's names are a few letters */
+        cli_error(CLI_EXIT_FAIL, "internal error: '%s' is too long for a JSON key", name);
+        exit(CLI_EXIT_FAIL);
+    }
     memcpy(k->text, ", \"", 3);
     memcpy(k->text + 3, name, n);
     memcpy(k->text + 3 + n, "\": ", 3);
