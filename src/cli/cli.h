@@ -5,7 +5,8 @@
  *   options.c   the command-line options as a table of rows
  *   completion.c the shell completions and the manual, made from those two
  *   util.c      diagnostics (warnings once, --strict), progress line,
- *               buffers, numbers, cli_write_file
+ *               buffers, numbers, cli_write_file; numbers.h: the number
+ *               writer inlined into the writers' per-frame loops
  *   datadir.c   where the data lives: the library's search (emolip_data_*)
  *   readers.c   phoneme files, read by the library (emolip_phonemes_read,
  *               src/readers/): its warnings and hints as the program says

@@ -17,6 +17,7 @@
  * A failed run leaves no partial output file behind. */
 #define _POSIX_C_SOURCE 200809L
 #include "cli.h"
+#include "numbers.h"
 
 #include <errno.h>
 #include <math.h>
@@ -427,13 +428,13 @@ static char *json_frame(char *p, struct cli_jsonout *j, const emolip_frame *f)
     p = CLI_PUT_TEXT(p, "{\"index\": ");
     p = cli_put_int(p, f->index);
     p = CLI_PUT_TEXT(p, ", \"time\": ");
-    p = cli_put_json_number(p, f->time, 6);
+    p = CLI_PUT_JSON_NUMBER(p, f->time, 6);
     p = CLI_PUT_TEXT(p, ", \"phoneme\": ");
     p = cli_put_int(p, f->phoneme);
     p = CLI_PUT_TEXT(p, ", \"lip\": {");
     for (int l = 0; l < EMOLIP_NLIPS; l++) {
         p = json_key_put(p, &j->lip[l]);
-        p = cli_put_json_number(p, f->lip[l], 6);
+        p = CLI_PUT_JSON_NUMBER(p, f->lip[l], 6);
     }
     p = CLI_PUT_TEXT(p, "}, \"fap\": {");
     for (int k = 0; k < j->ndriven; k++) {
@@ -503,11 +504,11 @@ static char *json_expression(char *p, const struct cli_jsonout *j,
         p = CLI_PUT_TEXT(p, ", \"emotion\": ");
         p = cli_put_json_string(p, x->emotion, strlen(x->emotion));
         p = CLI_PUT_TEXT(p, ", \"intensity\": ");
-        p = cli_put_json_number(p, x->intensity, 4);
+        p = CLI_PUT_JSON_NUMBER(p, x->intensity, 4);
         p = CLI_PUT_TEXT(p, ", \"tension\": ");
-        p = cli_put_json_number(p, x->tension, 4);
+        p = CLI_PUT_JSON_NUMBER(p, x->tension, 4);
         p = CLI_PUT_TEXT(p, ", \"articulation\": ");
-        p = cli_put_json_number(p, x->articulation, 4);
+        p = CLI_PUT_JSON_NUMBER(p, x->articulation, 4);
     }
     const emolip_phoneme_settings *u = more->used;
     if (!u || u->weight >= 1.0)
@@ -515,7 +516,7 @@ static char *json_expression(char *p, const struct cli_jsonout *j,
     p = CLI_PUT_TEXT(p, ", \"blend\": {\"change\": ");
     p = cli_put_int(p, u->change);
     p = CLI_PUT_TEXT(p, ", \"weight\": ");
-    p = cli_put_json_number(p, u->weight, 6);
+    p = CLI_PUT_JSON_NUMBER(p, u->weight, 6);
     p = CLI_PUT_TEXT(p, ", \"emotion\": {");
     int first = 1;
     for (int e = 0; e < EMOLIP_NEMOTIONS; e++) {
@@ -531,15 +532,15 @@ static char *json_expression(char *p, const struct cli_jsonout *j,
         for (int l = 0; l < EMOLIP_NLIPS; l++) {
             if (l)
                 p = CLI_PUT_TEXT(p, ", ");
-            p = cli_put_json_number(p, u->emotion[e][l], 6);
+            p = CLI_PUT_JSON_NUMBER(p, u->emotion[e][l], 6);
         }
         *p++ = ']';
         first = 0;
     }
     p = CLI_PUT_TEXT(p, "}, \"tension\": ");
-    p = cli_put_json_number(p, u->tension, 6);
+    p = CLI_PUT_JSON_NUMBER(p, u->tension, 6);
     p = CLI_PUT_TEXT(p, ", \"articulation\": ");
-    p = cli_put_json_number(p, u->articulation, 6);
+    p = CLI_PUT_JSON_NUMBER(p, u->articulation, 6);
     return CLI_PUT_TEXT(p, "}");
 }
 
@@ -555,12 +556,12 @@ typedef struct json_repeat {
 /* x with 6 decimals into p, or the text of the last one again when x is
  * the same (then its text is: equal values have one text, 0 and -0 too,
  * and a NaN is never equal); `again` 0 for the first of a column. */
-static inline char *json_number_again(char *p, json_repeat *r, double x, int again)
+static CLI_ALWAYS_INLINE char *json_number_again(char *p, json_repeat *r, double x, int again)
 {
     if (again && x == r->x && r->len <= 16) {
         memmove(p, r->text, 16); /* in one move, within the room */
     } else {
-        char *end = cli_put_json_number(p, x, 6);
+        char *end = CLI_PUT_JSON_NUMBER(p, x, 6);
         r->x = x;
         r->len = (size_t)(end - p);
     }
@@ -576,9 +577,9 @@ static char *json_phoneme(char *p, const cli_output *out, const struct cli_jsono
     p = CLI_PUT_TEXT(p, ", \"symbol\": ");
     p = cli_put_json_string(p, pi->symbol, strlen(pi->symbol));
     p = CLI_PUT_TEXT(p, ", \"start\": ");
-    p = cli_put_json_number(p, pi->start, 6);
+    p = CLI_PUT_JSON_NUMBER(p, pi->start, 6);
     p = CLI_PUT_TEXT(p, ", \"duration\": ");
-    p = cli_put_json_number(p, pi->duration, 6);
+    p = CLI_PUT_JSON_NUMBER(p, pi->duration, 6);
     p = CLI_PUT_TEXT(p, ", \"kind\": \"");
     const char *kind = kind_name(pi->kind), *source = source_name(pi->source);
     p = cli_put_bytes(p, kind, strlen(kind));
@@ -594,12 +595,12 @@ static char *json_phoneme(char *p, const cli_output *out, const struct cli_jsono
         p = CLI_PUT_TEXT(p, ", \"k\": {");
         for (int l = 0; l < EMOLIP_NLIPS; l++) {
             p = json_key_put(p, &j->lip[l]);
-            p = cli_put_json_number(p, pi->k[l], 6);
+            p = CLI_PUT_JSON_NUMBER(p, pi->k[l], 6);
         }
         *p++ = '}';
     }
     p = CLI_PUT_TEXT(p, ", \"rate_factor\": ");
-    p = cli_put_json_number(p, pi->rate_factor, 6);
+    p = CLI_PUT_JSON_NUMBER(p, pi->rate_factor, 6);
     p = json_expression(p, j, more);
     p = CLI_PUT_TEXT(p, ", \"targets\": {");
     json_repeat time[EMOLIP_MAX_TARGETS], value[EMOLIP_MAX_TARGETS];

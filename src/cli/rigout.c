@@ -19,6 +19,7 @@
  * file (output.c removes it). */
 #define _POSIX_C_SOURCE 200809L
 #include "cli.h"
+#include "numbers.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -367,10 +368,10 @@ int cli_rigout_frames(cli_output *out, const emolip_frame *f, size_t n)
         const double *w = r->w + i * (size_t)r->ncontrols;
         char *p = cli_buf_room(b, r->row_max);
         if (out->format == CLI_OUT_WEIGHTS_CSV) {
-            p = cli_put_fixed(p, f[i].time, 4);
+            p = CLI_PUT_FIXED(p, f[i].time, 4);
             for (int c = 0; c < r->ncontrols; c++) {
                 *p++ = ',';
-                p = cli_put_fixed(p, w[c], 4);
+                p = CLI_PUT_FIXED(p, w[c], 4);
             }
             *p++ = '\n';
         } else if (out->format == CLI_OUT_WEIGHTS_JSON) {
@@ -378,14 +379,14 @@ int cli_rigout_frames(cli_output *out, const emolip_frame *f, size_t n)
                            : CLI_PUT_TEXT(p, "\n{\"index\": ");
             p = cli_put_int(p, f[i].index);
             p = CLI_PUT_TEXT(p, ", \"time\": ");
-            p = cli_put_fixed(p, f[i].time, 6);
+            p = CLI_PUT_FIXED(p, f[i].time, 6);
             p = CLI_PUT_TEXT(p, ", \"phoneme\": ");
             p = cli_put_int(p, f[i].phoneme);
             p = CLI_PUT_TEXT(p, ", \"weights\": [");
             for (int c = 0; c < r->ncontrols; c++) {
                 if (c)
                     p = CLI_PUT_TEXT(p, ", ");
-                p = cli_put_fixed(p, w[c], 4);
+                p = CLI_PUT_FIXED(p, w[c], 4);
             }
             p = CLI_PUT_TEXT(p, "]}");
         } else { /* Live Link Face */
@@ -393,7 +394,7 @@ int cli_rigout_frames(cli_output *out, const emolip_frame *f, size_t n)
             p = CLI_PUT_TEXT(p, ",61");
             for (int k = 0; k < 52; k++) {
                 *p++ = ',';
-                p = cli_put_fixed(p, r->live[k] >= 0 ? w[r->live[k]] : 0.0, 6);
+                p = CLI_PUT_FIXED(p, r->live[k] >= 0 ? w[r->live[k]] : 0.0, 6);
             }
             p = CLI_PUT_TEXT(p, ",0,0,0,0,0,0,0,0,0\n");
         }

@@ -2,6 +2,7 @@
  * files: the small tools every command uses. */
 #define _POSIX_C_SOURCE 200809L
 #include "cli.h"
+#include "numbers.h"
 
 #include <errno.h>
 #include <math.h>
@@ -406,25 +407,6 @@ int cli_has_suffix(const char *s, const char *suffix)
 
 /* ---- numbers ---- */
 
-#if defined(__GNUC__)
-#define CLI_ALWAYS_INLINE inline __attribute__((always_inline))
-#else
-#define CLI_ALWAYS_INLINE inline
-#endif
-
-/* "00" to "99": two digits at a time. */
-static const char digit_pairs[201] = "0001020304050607080910111213141516171819"
-                                     "2021222324252627282930313233343536373839"
-                                     "4041424344454647484950515253545556575859"
-                                     "6061626364656667686970717273747576777879"
-                                     "8081828384858687888990919293949596979899";
-
-static inline char *put_pair(char *p, unsigned r)
-{
-    memcpy(p, digit_pairs + 2 * r, 2);
-    return p + 2;
-}
-
 /* The digits of u, without leading zeros: its length first, then the
  * digits two at a time from the last. */
 static char *put_unsigned(char *p, unsigned long long u)
@@ -440,90 +422,32 @@ static char *put_unsigned(char *p, unsigned long long u)
         return p + 1;
     }
     if (u < 100)
-        return put_pair(p, (unsigned)u);
+        return cli_put_pair(p, (unsigned)u);
     int n = 3;
     while (n < 20 && u >= pow10[n])
         n++;
     char *end = p + n, *q = end;
     for (; u >= 100; u /= 100)
-        put_pair(q -= 2, (unsigned)(u % 100));
+        cli_put_pair(q -= 2, (unsigned)(u % 100));
     if (u >= 10)
-        put_pair(q - 2, (unsigned)u);
+        cli_put_pair(q - 2, (unsigned)u);
     else
         q[-1] = (char)('0' + (int)u);
     return end;
 }
 
-static const uint32_t pow10_32[10] = {1, 10, 100, 1000, 10000, 100000, 1000000,
-                                      10000000, 100000000, 1000000000};
-
-/* The point and `decimals` digits of f (below 10^decimals), the last two
- * first: inlined with a constant `decimals`, unrolled. */
-static CLI_ALWAYS_INLINE char *put_fraction(char *p, uint32_t f, int decimals)
-{
-    *p++ = '.';
-    switch (decimals) {
-    case 6:
-        put_pair(p + 4, f % 100);
-        f /= 100;
-        put_pair(p + 2, f % 100);
-        put_pair(p, f / 100);
-        return p + 6;
-    case 4:
-        put_pair(p + 2, f % 100);
-        put_pair(p, f / 100);
-        return p + 4;
-    case 2:
-        put_pair(p, f);
-        return p + 2;
-    default: {
-        int i = decimals;
-        for (; i >= 2; i -= 2, f /= 100)
-            put_pair(p + i - 2, f % 100);
-        if (i)
-            p[0] = (char)('0' + (int)f);
-        return p + decimals;
-    }
-    }
-}
-
 /* A scaled value whose whole part has five digits or more. */
-static char *put_scaled_long(char *p, unsigned long long v, int decimals)
+char *cli_put_scaled_long(char *p, unsigned long long v, int decimals)
 {
-    unsigned long long whole = v / pow10_32[decimals];
+    unsigned long long whole = v / cli_pow10_32[decimals];
     p = put_unsigned(p, whole);
-    return decimals ? put_fraction(p, (uint32_t)(v - whole * pow10_32[decimals]), decimals)
+    return decimals ? cli_put_fraction(p, (uint32_t)(v - whole * cli_pow10_32[decimals]), decimals)
                     : p;
-}
-
-/* v (below 9e15) scaled down by 10^decimals: the whole part, the point and
- * `decimals` digits. Inlined for each usual number of decimals, the
- * divisions are by constants and nothing is called but at the end, so that
- * the common numbers, whose whole part has four digits or fewer (seconds
- * of an hour, millimetres, weights), save no register. */
-static CLI_ALWAYS_INLINE char *put_scaled(char *p, unsigned long long v, int decimals)
-{
-    unsigned long long whole = v / pow10_32[decimals];
-    if (whole >= 10000)
-        return put_scaled_long(p, v, decimals);
-    uint32_t w = (uint32_t)whole, f = (uint32_t)(v - whole * pow10_32[decimals]);
-    if (w < 10) {
-        *p++ = (char)('0' + (int)w);
-    } else if (w < 100) {
-        p = put_pair(p, w);
-    } else if (w < 1000) {
-        *p++ = (char)('0' + (int)(w / 100));
-        p = put_pair(p, w % 100);
-    } else {
-        p = put_pair(p, w / 100);
-        p = put_pair(p, w % 100);
-    }
-    return decimals ? put_fraction(p, f, decimals) : p;
 }
 
 /* What the fast path of cli_put_fixed leaves: scaled values of 9e15 or
  * more, and those that are not finite. */
-static char *put_fixed_far(char *p, double x, double scaled, int decimals)
+char *cli_put_fixed_far(char *p, double x, double scaled, int decimals)
 {
     if (isfinite(x) && scaled < 9e18) {
         /* beyond where the fast rounding is exact: as printf */
@@ -536,44 +460,14 @@ static char *put_fixed_far(char *p, double x, double scaled, int decimals)
     return p + n;
 }
 
-/* cli_put_fixed and cli_put_json_number: one body, each its own copy, so
- * that JSON's null costs no call in between. */
-static CLI_ALWAYS_INLINE char *put_fixed(char *p, double x, int decimals, int json)
+char *cli_put_fixed(char *p, double x, int decimals)
 {
-    static const double scale[10] = {1e0, 1e1, 1e2, 1e3, 1e4,
-                                     1e5, 1e6, 1e7, 1e8, 1e9};
-    if ((unsigned)decimals > 9)
-        decimals = decimals < 0 ? 0 : 9;
-    if (x == 0.0) { /* most weights of a rig: 0, or -0, as 0.0000 */
-        memcpy(p, "0.000000000", 11);
-        return p + (decimals ? decimals + 2 : 1);
-    }
-    double a = fabs(x) * scale[decimals];
-    if (!(a < 9e15)) /* also NaN */
-        return json && !isfinite(x) ? CLI_PUT_TEXT(p, "null")
-                                    : put_fixed_far(p, x, a, decimals);
-    /* |x| * 10^decimals rounded half away from zero, as round() does: the
-     * truncation and the fraction it leaves are exact below 2^53 */
-    long long scaled = (long long)a;
-    if (a - (double)scaled >= 0.5)
-        scaled++;
-    unsigned long long v = (unsigned long long)scaled;
-    *p = '-'; /* never "-0" */
-    p += x < 0 && v != 0;
-    /* the writers' usual decimals, each its own copy */
-    switch (decimals) {
-    case 6: return put_scaled(p, v, 6);
-    case 4: return put_scaled(p, v, 4);
-    case 2: return put_scaled(p, v, 2);
-    default: return put_scaled(p, v, decimals);
-    }
+    return cli_put_fixed_inline(p, x, decimals, 0);
 }
-
-char *cli_put_fixed(char *p, double x, int decimals) { return put_fixed(p, x, decimals, 0); }
 
 char *cli_put_json_number(char *p, double x, int decimals)
 {
-    return put_fixed(p, x, decimals, 1);
+    return cli_put_fixed_inline(p, x, decimals, 1);
 }
 
 const char *cli_fixed(char *buf, double x, int decimals)
@@ -592,7 +486,7 @@ char *cli_put_int(char *p, long long v)
         *p = (char)('0' + (int)u);
         return p + 1;
     }
-    return u < 100 ? put_pair(p, (unsigned)u) : put_unsigned(p, u);
+    return u < 100 ? cli_put_pair(p, (unsigned)u) : put_unsigned(p, u);
 }
 
 int cli_parse_number(const char *s, double *out)
