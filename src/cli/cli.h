@@ -145,8 +145,9 @@ static inline void cli_buf_done(cli_buf *b, char *end)
     b->len = (size_t)(end - b->data);
     *end = '\0';
 }
-/* cli_fixed's text (at most CLI_NUMBER_MAX - 1 bytes), a whole number (at
- * most CLI_INT_MAX - 1), n bytes, a string literal. */
+/* cli_fixed's text (at most CLI_NUMBER_MAX - 1 bytes, which it may also
+ * use past the end it returns: a zero is copied whole from "0.000000000"),
+ * a whole number (at most CLI_INT_MAX - 1), n bytes, a string literal. */
 char *cli_put_fixed(char *p, double x, int decimals);
 char *cli_put_int(char *p, long long v);
 static inline char *cli_put_bytes(char *p, const void *s, size_t n)
