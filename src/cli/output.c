@@ -17,6 +17,7 @@
  * A failed run leaves no partial output file behind. */
 #define _POSIX_C_SOURCE 200809L
 #include "cli.h"
+#include "numbers.h"
 
 #include <errno.h>
 #include <math.h>
@@ -319,166 +320,346 @@ static int json_begin(cli_output *out)
     return rc;
 }
 
-static void json_frame(cli_buf *b, const emolip_frame *f)
+/* A key written once a frame or a phoneme ("\"JAW\": ", "\"51\": "), made
+ * once from the library's names and padded to a fixed size, so that it is
+ * copied in one move (what lies past its length is written over by what
+ * follows). */
+#define JSON_KEY 16
+typedef struct json_key {
+    char text[JSON_KEY];
+    size_t len;
+} json_key;
+
+/* The JSON format's state: the keys, the FAPs the frames drive, the buffer
+ * every frame batch is written into, and the one the phonemes gather in on
+ * their way to the temporary file (JSON_PHONEMES_PUT bytes at a time). */
+#define JSON_PHONEMES_PUT ((size_t)64 << 10)
+struct cli_jsonout {
+    cli_buf text, phonemes;
+    json_key lip[EMOLIP_NLIPS]; /* after the first, with the ", " before */
+    json_key fap[EMOLIP_NFAPS], next_fap[EMOLIP_NFAPS]; /* the same */
+    json_key emotion[EMOLIP_NEMOTIONS];
+    /* the mask of the last frame (the frames of a run share theirs), the
+     * FAPs it drives and the key each is written with */
+    uint8_t mask[EMOLIP_NFAPS];
+    int have_mask, ndriven;
+    uint8_t driven[EMOLIP_NFAPS];
+    const json_key *driven_key[EMOLIP_NFAPS];
+};
+
+/* "\"NAME\": ", after ", " for any but the first of a list. */
+static void json_key_make(json_key *k, const char *name, int first)
 {
-    /* once a frame: appended piece by piece, without printf */
-    cli_buf_text(b, "{\"index\": ");
-    cli_buf_int(b, f->index);
-    cli_buf_text(b, ", \"time\": ");
-    cli_json_number(b, f->time, 6);
-    cli_buf_text(b, ", \"phoneme\": ");
-    cli_buf_int(b, f->phoneme);
-    cli_buf_text(b, ", \"lip\": {");
-    for (int p = 0; p < EMOLIP_NLIPS; p++) {
-        cli_buf_text(b, p ? ", \"" : "\"");
-        cli_buf_text(b, emolip_lip_name(p));
-        cli_buf_text(b, "\": ");
-        cli_json_number(b, f->lip[p], 6);
+    size_t n = strlen(name), at = first ? 0 : 2;
+    if (n > JSON_KEY - 6) { /* the library's names are a few letters */
+        cli_error(CLI_EXIT_FAIL, "internal error: '%s' is too long for a JSON key", name);
+        exit(CLI_EXIT_FAIL);
     }
-    cli_buf_text(b, "}, \"fap\": {");
-    int first = 1;
-    for (int i = 0; i < EMOLIP_NFAPS; i++)
-        if (f->mask[i]) {
-            cli_buf_text(b, first ? "\"" : ", \"");
-            cli_buf_int(b, i + 1);
-            cli_buf_text(b, "\": ");
-            cli_buf_int(b, f->fap[i]);
-            first = 0;
-        }
-    cli_buf_text(b, "}}");
+    memcpy(k->text, ", \"", 3);
+    memcpy(k->text + 3, name, n);
+    memcpy(k->text + 3 + n, "\": ", 3);
+    if (first)
+        memmove(k->text, k->text + 2, n + 4);
+    k->len = n + 4 + at;
+}
+
+static inline char *json_key_put(char *p, const json_key *k)
+{
+    memcpy(p, k->text, JSON_KEY);
+    return p + k->len;
+}
+
+static struct cli_jsonout *json_state(cli_output *out)
+{
+    if (out->json)
+        return out->json;
+    struct cli_jsonout *j = cli_xrealloc(NULL, sizeof *j);
+    memset(j, 0, sizeof *j);
+    char num[CLI_INT_MAX + 1];
+    for (int p = 0; p < EMOLIP_NLIPS; p++)
+        json_key_make(&j->lip[p], emolip_lip_name(p), p == 0);
+    for (int i = 0; i < EMOLIP_NFAPS; i++) {
+        *cli_put_int(num, i + 1) = '\0';
+        json_key_make(&j->fap[i], num, 1);
+        json_key_make(&j->next_fap[i], num, 0);
+    }
+    for (int e = 0; e < EMOLIP_NEMOTIONS; e++)
+        json_key_make(&j->emotion[e], emolip_emotion_id_name(e), 1);
+    return out->json = j;
+}
+
+static void json_free(cli_output *out)
+{
+    if (out->json) {
+        cli_buf_free(&out->json->text);
+        cli_buf_free(&out->json->phonemes);
+    }
+    free(out->json);
+    out->json = NULL;
+}
+
+/* Room for a number or a key with the separators around it. */
+#define JSON_NUMBER (4 + CLI_NUMBER_MAX)
+#define JSON_KEYED (4 + JSON_KEY)
+
+/* The longest frame: its punctuation and keys, a number for the time and
+ * each lip, a whole number for the index, the phoneme and each FAP. */
+#define JSON_FRAME_MAX                                                          \
+    (96 + 2 * CLI_INT_MAX + JSON_NUMBER + EMOLIP_NLIPS * (JSON_KEYED + JSON_NUMBER) + \
+     EMOLIP_NFAPS * (JSON_KEYED + CLI_INT_MAX))
+
+static char *json_frame(char *p, struct cli_jsonout *j, const emolip_frame *f)
+{
+    if (!j->have_mask || memcmp(j->mask, f->mask, EMOLIP_NFAPS) != 0) {
+        memcpy(j->mask, f->mask, EMOLIP_NFAPS);
+        j->have_mask = 1;
+        j->ndriven = 0;
+        for (int i = 0; i < EMOLIP_NFAPS; i++)
+            if (f->mask[i]) {
+                j->driven_key[j->ndriven] = j->ndriven ? &j->next_fap[i] : &j->fap[i];
+                j->driven[j->ndriven++] = (uint8_t)i;
+            }
+    }
+    p = CLI_PUT_TEXT(p, "{\"index\": ");
+    p = cli_put_int(p, f->index);
+    p = CLI_PUT_TEXT(p, ", \"time\": ");
+    p = CLI_PUT_JSON_NUMBER(p, f->time, 6);
+    p = CLI_PUT_TEXT(p, ", \"phoneme\": ");
+    p = cli_put_int(p, f->phoneme);
+    p = CLI_PUT_TEXT(p, ", \"lip\": {");
+    for (int l = 0; l < EMOLIP_NLIPS; l++) {
+        p = json_key_put(p, &j->lip[l]);
+        p = CLI_PUT_JSON_NUMBER(p, f->lip[l], 6);
+    }
+    p = CLI_PUT_TEXT(p, "}, \"fap\": {");
+    for (int k = 0; k < j->ndriven; k++) {
+        p = json_key_put(p, j->driven_key[k]);
+        p = cli_put_int(p, f->fap[j->driven[k]]);
+    }
+    return CLI_PUT_TEXT(p, "}}");
 }
 
 static int json_frames(cli_output *out, const emolip_frame *f, size_t n)
 {
-    cli_buf b = {0};
+    struct cli_jsonout *j = json_state(out);
     for (size_t i = 0; i < n; i++) {
-        cli_buf_puts(&b, out->nframes ? ",\n" : "\n");
-        json_frame(&b, &f[i]);
+        char *p = cli_buf_room(&j->text, JSON_FRAME_MAX);
+        p = out->nframes ? CLI_PUT_TEXT(p, ",\n") : CLI_PUT_TEXT(p, "\n");
+        cli_buf_done(&j->text, json_frame(p, j, &f[i]));
         out->nframes++;
     }
-    int rc = put_buf(out, out->out, &b);
-    cli_buf_free(&b);
-    return rc;
+    return put_buf(out, out->out, &j->text);
 }
 
-static void json_viseme_list(cli_buf *b, const cli_output *out,
-                             const int32_t *v, int n)
+/* The longest phoneme but for its strings: its punctuation and keys (1024
+ * bytes hold them), a whole number for the index and the change, and a
+ * number for the times, every k, rate and qualifier, the blend's matrix and
+ * every target point. The strings (symbol, visemes, emotion) take at most
+ * 6 bytes each of theirs (json_strings). */
+#define JSON_PHONEME_MAX                                                        \
+    (1024 + 2 * CLI_INT_MAX +                                                   \
+     JSON_NUMBER * (9 + EMOLIP_NLIPS * (1 + EMOLIP_NEMOTIONS + 2 * EMOLIP_MAX_TARGETS)) + \
+     JSON_KEYED * (2 * EMOLIP_NLIPS + EMOLIP_NEMOTIONS))
+
+static size_t json_string_room(const char *s) { return 6 * strlen(s) + 4; }
+
+static size_t json_visemes_room(const cli_output *out, const int32_t *v, int n)
 {
-    cli_buf_puts(b, "[");
+    size_t room = 2;
+    for (int i = 0; i < n; i++)
+        room += v[i] < 0 ? 6 : json_string_room(viseme_name(out, v[i]));
+    return room;
+}
+
+static char *json_visemes(char *p, const cli_output *out, const int32_t *v, int n)
+{
+    *p++ = '[';
     for (int i = 0; i < n; i++) {
         if (i)
-            cli_buf_puts(b, ", ");
-        if (v[i] < 0)
-            cli_buf_puts(b, "null");
-        else
-            cli_json_string(b, viseme_name(out, v[i]));
+            p = CLI_PUT_TEXT(p, ", ");
+        if (v[i] < 0) {
+            p = CLI_PUT_TEXT(p, "null");
+        } else {
+            const char *name = viseme_name(out, v[i]);
+            p = cli_put_json_string(p, name, strlen(name));
+        }
     }
-    cli_buf_puts(b, "]");
+    *p++ = ']';
+    return p;
 }
 
 /* What the phoneme was given ("emotion", "intensity", "tension",
  * "articulation": the fields the JSON phoneme input reads back), and
  * inside a transition the blend its targets used. */
-static void json_expression(cli_buf *b, const cli_phoneme_more *more)
+static char *json_expression(char *p, const struct cli_jsonout *j,
+                             const cli_phoneme_more *more)
 {
     if (more->given) {
         const cli_expr *x = more->given;
-        cli_buf_puts(b, ", \"emotion\": ");
-        cli_json_string(b, x->emotion);
-        cli_buf_puts(b, ", \"intensity\": ");
-        cli_json_number(b, x->intensity, 4);
-        cli_buf_puts(b, ", \"tension\": ");
-        cli_json_number(b, x->tension, 4);
-        cli_buf_puts(b, ", \"articulation\": ");
-        cli_json_number(b, x->articulation, 4);
+        p = CLI_PUT_TEXT(p, ", \"emotion\": ");
+        p = cli_put_json_string(p, x->emotion, strlen(x->emotion));
+        p = CLI_PUT_TEXT(p, ", \"intensity\": ");
+        p = CLI_PUT_JSON_NUMBER(p, x->intensity, 4);
+        p = CLI_PUT_TEXT(p, ", \"tension\": ");
+        p = CLI_PUT_JSON_NUMBER(p, x->tension, 4);
+        p = CLI_PUT_TEXT(p, ", \"articulation\": ");
+        p = CLI_PUT_JSON_NUMBER(p, x->articulation, 4);
     }
     const emolip_phoneme_settings *u = more->used;
     if (!u || u->weight >= 1.0)
-        return;
-    cli_buf_printf(b, ", \"blend\": {\"change\": %lld, \"weight\": ",
-                   (long long)u->change);
-    cli_json_number(b, u->weight, 6);
-    cli_buf_puts(b, ", \"emotion\": {");
+        return p;
+    p = CLI_PUT_TEXT(p, ", \"blend\": {\"change\": ");
+    p = cli_put_int(p, u->change);
+    p = CLI_PUT_TEXT(p, ", \"weight\": ");
+    p = CLI_PUT_JSON_NUMBER(p, u->weight, 6);
+    p = CLI_PUT_TEXT(p, ", \"emotion\": {");
     int first = 1;
     for (int e = 0; e < EMOLIP_NEMOTIONS; e++) {
         int used = 0;
-        for (int p = 0; p < EMOLIP_NLIPS; p++)
-            used |= u->emotion[e][p] != 0.0;
+        for (int l = 0; l < EMOLIP_NLIPS; l++)
+            used |= u->emotion[e][l] != 0.0;
         if (!used)
             continue;
-        cli_buf_printf(b, "%s\"%s\": [", first ? "" : ", ", emolip_emotion_id_name(e));
-        for (int p = 0; p < EMOLIP_NLIPS; p++) {
-            cli_buf_puts(b, p ? ", " : "");
-            cli_json_number(b, u->emotion[e][p], 6);
+        if (!first)
+            p = CLI_PUT_TEXT(p, ", ");
+        p = json_key_put(p, &j->emotion[e]);
+        *p++ = '[';
+        for (int l = 0; l < EMOLIP_NLIPS; l++) {
+            if (l)
+                p = CLI_PUT_TEXT(p, ", ");
+            p = CLI_PUT_JSON_NUMBER(p, u->emotion[e][l], 6);
         }
-        cli_buf_puts(b, "]");
+        *p++ = ']';
         first = 0;
     }
-    cli_buf_puts(b, "}, \"tension\": ");
-    cli_json_number(b, u->tension, 6);
-    cli_buf_puts(b, ", \"articulation\": ");
-    cli_json_number(b, u->articulation, 6);
-    cli_buf_puts(b, "}");
+    p = CLI_PUT_TEXT(p, "}, \"tension\": ");
+    p = CLI_PUT_JSON_NUMBER(p, u->tension, 6);
+    p = CLI_PUT_TEXT(p, ", \"articulation\": ");
+    p = CLI_PUT_JSON_NUMBER(p, u->articulation, 6);
+    return CLI_PUT_TEXT(p, "}");
 }
 
-static void json_phoneme(cli_buf *b, const cli_output *out,
-                         const emolip_phoneme_info *pi, const cli_phoneme_more *more)
+/* A number written where the one before it in a column may be the same
+ * (the lips of a viseme often share their target times): the value and
+ * where its text is. */
+typedef struct json_repeat {
+    double x;
+    const char *text;
+    size_t len;
+} json_repeat;
+
+/* x with 6 decimals into p, or the text of the last one again when x is
+ * the same (then its text is: equal values have one text, 0 and -0 too,
+ * and a NaN is never equal); `again` 0 for the first of a column. */
+static CLI_ALWAYS_INLINE char *json_number_again(char *p, json_repeat *r, double x, int again)
 {
-    cli_buf_printf(b, "{\"index\": %lld, \"symbol\": ", (long long)pi->index);
-    cli_json_string(b, pi->symbol);
-    cli_buf_puts(b, ", \"start\": ");
-    cli_json_number(b, pi->start, 6);
-    cli_buf_puts(b, ", \"duration\": ");
-    cli_json_number(b, pi->duration, 6);
-    cli_buf_printf(b, ", \"kind\": \"%s\", \"source\": \"%s\", \"visemes\": ",
-                   kind_name(pi->kind), source_name(pi->source));
-    json_viseme_list(b, out, pi->viseme, pi->nvisemes);
-    cli_buf_printf(b, ", \"stressed\": %s", pi->stressed ? "true" : "false");
+    if (again && x == r->x && r->len <= 16) {
+        memmove(p, r->text, 16); /* in one move, within the room */
+    } else {
+        char *end = CLI_PUT_JSON_NUMBER(p, x, 6);
+        r->x = x;
+        r->len = (size_t)(end - p);
+    }
+    r->text = p;
+    return p + r->len;
+}
+
+static char *json_phoneme(char *p, const cli_output *out, const struct cli_jsonout *j,
+                          const emolip_phoneme_info *pi, const cli_phoneme_more *more)
+{
+    p = CLI_PUT_TEXT(p, "{\"index\": ");
+    p = cli_put_int(p, pi->index);
+    p = CLI_PUT_TEXT(p, ", \"symbol\": ");
+    p = cli_put_json_string(p, pi->symbol, strlen(pi->symbol));
+    p = CLI_PUT_TEXT(p, ", \"start\": ");
+    p = CLI_PUT_JSON_NUMBER(p, pi->start, 6);
+    p = CLI_PUT_TEXT(p, ", \"duration\": ");
+    p = CLI_PUT_JSON_NUMBER(p, pi->duration, 6);
+    p = CLI_PUT_TEXT(p, ", \"kind\": \"");
+    const char *kind = kind_name(pi->kind), *source = source_name(pi->source);
+    p = cli_put_bytes(p, kind, strlen(kind));
+    p = CLI_PUT_TEXT(p, "\", \"source\": \"");
+    p = cli_put_bytes(p, source, strlen(source));
+    p = CLI_PUT_TEXT(p, "\", \"visemes\": ");
+    p = json_visemes(p, out, pi->viseme, pi->nvisemes);
+    p = pi->stressed ? CLI_PUT_TEXT(p, ", \"stressed\": true")
+                     : CLI_PUT_TEXT(p, ", \"stressed\": false");
     if (pi->kind == EMOLIP_KIND_CONSONANT) {
-        cli_buf_puts(b, ", \"context\": ");
-        json_viseme_list(b, out, pi->context, 2);
-        cli_buf_puts(b, ", \"k\": {");
-        for (int p = 0; p < EMOLIP_NLIPS; p++) {
-            cli_buf_printf(b, "%s\"%s\": ", p ? ", " : "", emolip_lip_name(p));
-            cli_json_number(b, pi->k[p], 6);
+        p = CLI_PUT_TEXT(p, ", \"context\": ");
+        p = json_visemes(p, out, pi->context, 2);
+        p = CLI_PUT_TEXT(p, ", \"k\": {");
+        for (int l = 0; l < EMOLIP_NLIPS; l++) {
+            p = json_key_put(p, &j->lip[l]);
+            p = CLI_PUT_JSON_NUMBER(p, pi->k[l], 6);
         }
-        cli_buf_puts(b, "}");
+        *p++ = '}';
     }
-    cli_buf_puts(b, ", \"rate_factor\": ");
-    cli_json_number(b, pi->rate_factor, 6);
-    json_expression(b, more);
-    cli_buf_puts(b, ", \"targets\": {");
-    for (int p = 0; p < EMOLIP_NLIPS; p++) {
-        cli_buf_printf(b, "%s\"%s\": [", p ? ", " : "", emolip_lip_name(p));
-        for (int j = 0; j < pi->ntargets && j < EMOLIP_MAX_TARGETS; j++) {
-            cli_buf_puts(b, j ? ", [" : "[");
-            cli_json_number(b, pi->target_time[p][j], 6);
-            cli_buf_puts(b, ", ");
-            cli_json_number(b, pi->target_value[p][j], 6);
-            cli_buf_puts(b, "]");
+    p = CLI_PUT_TEXT(p, ", \"rate_factor\": ");
+    p = CLI_PUT_JSON_NUMBER(p, pi->rate_factor, 6);
+    p = json_expression(p, j, more);
+    p = CLI_PUT_TEXT(p, ", \"targets\": {");
+    json_repeat time[EMOLIP_MAX_TARGETS], value[EMOLIP_MAX_TARGETS];
+    for (int l = 0; l < EMOLIP_NLIPS; l++) {
+        p = json_key_put(p, &j->lip[l]);
+        *p++ = '[';
+        for (int t = 0; t < pi->ntargets && t < EMOLIP_MAX_TARGETS; t++) {
+            p = t ? CLI_PUT_TEXT(p, ", [") : CLI_PUT_TEXT(p, "[");
+            p = json_number_again(p, &time[t], pi->target_time[l][t], l);
+            p = CLI_PUT_TEXT(p, ", ");
+            p = json_number_again(p, &value[t], pi->target_value[l][t], l);
+            *p++ = ']';
         }
-        cli_buf_puts(b, "]");
+        *p++ = ']';
     }
-    cli_buf_puts(b, "}}");
+    return CLI_PUT_TEXT(p, "}}");
 }
 
 static int json_phoneme_out(cli_output *out, const emolip_phoneme_info *pi,
                             const cli_phoneme_more *more)
 {
-    cli_buf b = {0};
-    cli_buf_puts(&b, out->nphonemes ? ",\n" : "\n");
-    json_phoneme(&b, out, pi, more);
+    struct cli_jsonout *j = json_state(out);
+    size_t room = JSON_PHONEME_MAX + json_string_room(pi->symbol) +
+                  json_visemes_room(out, pi->viseme, pi->nvisemes) +
+                  (pi->kind == EMOLIP_KIND_CONSONANT ? json_visemes_room(out, pi->context, 2)
+                                                     : 0) +
+                  (more->given ? json_string_room(more->given->emotion) : 0);
+    char *p = cli_buf_room(&j->phonemes, room);
+    p = out->nphonemes ? CLI_PUT_TEXT(p, ",\n") : CLI_PUT_TEXT(p, "\n");
+    cli_buf_done(&j->phonemes, json_phoneme(p, out, j, pi, more));
     out->nphonemes++;
-    int rc = put_buf(out, out->tmp, &b);
-    cli_buf_free(&b);
-    return rc;
+    return j->phonemes.len < JSON_PHONEMES_PUT ? CLI_EXIT_OK
+                                               : put_buf(out, out->tmp, &j->phonemes);
+}
+
+/* The phonemes back from the temporary file after the frames, in pieces
+ * as large as the stdio buffers, into the JSON buffer: stdio then reads
+ * into it and writes from it directly, where copy_file's 64 KiB pieces go
+ * through both its buffers (two copies of some 40 MB an hour). */
+static int json_copy_phonemes(cli_output *out)
+{
+    struct cli_jsonout *j = json_state(out);
+    int rc = put_buf(out, out->tmp, &j->phonemes);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    if (fflush(out->tmp) != 0 || fseek(out->tmp, 0, SEEK_SET) != 0)
+        return cli_error(CLI_EXIT_FAIL, "temporary file: %s", strerror(errno));
+    cli_buf *b = &j->text;
+    char *piece = cli_buf_room(b, CLI_IO_BUFFER);
+    size_t n;
+    while (rc == CLI_EXIT_OK && (n = fread(piece, 1, CLI_IO_BUFFER, out->tmp)) > 0)
+        rc = put(out, out->out, piece, n);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    if (ferror(out->tmp))
+        return cli_error(CLI_EXIT_FAIL, "temporary file: read error");
+    return CLI_EXIT_OK;
 }
 
 static int json_close(cli_output *out)
 {
     int rc = put(out, out->out, "\n],\n\"phonemes\": [", 17);
     if (rc == CLI_EXIT_OK)
-        rc = copy_file(out, out->tmp);
+        rc = json_copy_phonemes(out);
     if (rc == CLI_EXIT_OK)
         rc = put(out, out->out, "\n]\n}\n", 5);
     return rc;
@@ -647,8 +828,10 @@ int cli_output_begin(cli_output *out, const char *emotion)
 
 int cli_output_close(cli_output *out, int status)
 {
-    if (!out->out)
+    if (!out->out) {
+        json_free(out);
         return cli_rigout_close(out, status);
+    }
     status = cli_rigout_close(out, status);
     if (status == CLI_EXIT_OK) {
         if (out->format == CLI_OUT_FAP)
@@ -671,5 +854,6 @@ int cli_output_close(cli_output *out, int status)
     free(out->iobuf[0]);
     free(out->iobuf[1]);
     out->iobuf[0] = out->iobuf[1] = NULL;
+    json_free(out);
     return status;
 }
