@@ -293,6 +293,11 @@ struct cli_opts;
  * message", with a hint; returns CLI_EXIT_OK or CLI_EXIT_USAGE. */
 int cli_parse_phonemes(cli_utt *out, const char *source, const char *text,
                        size_t len, int format, const struct cli_opts *o);
+/* filecopy.c: appends the whole of from to to inside the system; 0 done,
+ * -1 not possible here (nothing written: copy otherwise), -2 failed after
+ * a part was written (errno says why). */
+int cli_append_file(FILE *from, FILE *to);
+
 /* memory.c: the allocator kept from giving freed memory back (at start),
  * and the pages an input of some size will need asked for at once. */
 void cli_memory_init(void);

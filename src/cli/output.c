@@ -641,6 +641,11 @@ static int json_copy_phonemes(cli_output *out)
     int rc = put_buf(out, out->tmp, &j->phonemes);
     if (rc != CLI_EXIT_OK)
         return rc;
+    int kernel = cli_append_file(out->tmp, out->out);
+    if (kernel == 0)
+        return CLI_EXIT_OK;
+    if (kernel == -2)
+        return write_failed(out);
     if (fflush(out->tmp) != 0 || fseek(out->tmp, 0, SEEK_SET) != 0)
         return cli_error(CLI_EXIT_FAIL, "temporary file: %s", strerror(errno));
     cli_buf *b = &j->text;

@@ -610,6 +610,22 @@ class OutputFormatTests(Base):
             with open(p) as f:
                 self.assertTrue(check(f.read()), ext)
 
+    def test_json_file_and_pipe_alike(self):
+        # A file gets the phonemes from the temporary file through the
+        # system (copy_file_range); standard output, a pipe, through the
+        # program. The bytes are the same, and the phonemes all there.
+        p = self.path("whole.json")
+        self.ok(["synth", "-o", p, case("mostra.segs")])
+        with open(p, "rb") as f:
+            written = f.read()
+        piped, _ = self.ok(["synth", "--format", "json", case("mostra.segs")])
+        self.assertEqual(written, piped)
+        doc = json.loads(written)
+        self.assertEqual([ph["index"] for ph in doc["phonemes"]],
+                         list(range(len(doc["phonemes"]))))
+        self.assertGreaterEqual(len(doc["phonemes"]), 8)  # mostra: # m o s t r a #
+        self.assertTrue(written.endswith(b"\n]\n}\n"))
+
     def test_csv(self):
         fap, _ = self.ok(["synth", case("mostra.segs")])
         out, _ = self.ok(["synth", "--format", "csv", case("mostra.segs")])
