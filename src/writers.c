@@ -538,13 +538,17 @@ int emolip_format_header(int format, const char *name, int fps,
     return out_finish(&o, len);
 }
 
+/* The arguments both frame calls share: a format of frames, a buffer. */
+static int frame_call_ok(int format, const char *buf, size_t cap)
+{
+    return (format == EMOLIP_FORMAT_FAP || format == EMOLIP_FORMAT_CSV) && buffer_ok(buf, cap);
+}
+
 int emolip_format_frame(int format, const emolip_frame *frame, char *buf,
                         size_t cap, size_t *len)
 {
-    if (!frame || !buffer_ok(buf, cap))
-        return reject(buf, cap, len, EMOLIP_ERR_ARG);
     int fap = format == EMOLIP_FORMAT_FAP;
-    if (!fap && format != EMOLIP_FORMAT_CSV)
+    if (!frame || !frame_call_ok(format, buf, cap))
         return reject(buf, cap, len, EMOLIP_ERR_ARG);
     fap_run run;
     fap_run_init(&run);
@@ -572,10 +576,8 @@ int emolip_format_frames(int format, const emolip_frame *frames, size_t n,
 {
     if (done)
         *done = 0;
-    if ((!frames && n > 0) || !buffer_ok(buf, cap))
-        return reject(buf, cap, len, EMOLIP_ERR_ARG);
     int fap = format == EMOLIP_FORMAT_FAP;
-    if (!fap && format != EMOLIP_FORMAT_CSV)
+    if ((!frames && n > 0) || !frame_call_ok(format, buf, cap))
         return reject(buf, cap, len, EMOLIP_ERR_ARG);
 
     fap_run run;
