@@ -32,9 +32,12 @@ int cli_append_file(FILE *from, FILE *to)
     size_t left = (size_t)a.st_size;
     while (left > 0) {
         ssize_t n = copy_file_range(in, &off, outfd, NULL, left, 0);
-        if (n <= 0)
+        if (n <= 0) {
+            if (n == 0)
+                errno = EIO; /* the file ended before its size: say so, not "Success" */
             /* nothing copied yet: the caller's copy can start from 0 */
             return off == 0 ? -1 : -2;
+        }
         left -= (size_t)n;
     }
     /* the stream's own idea of where it is follows the descriptor's */
